@@ -1,0 +1,23 @@
+//! Vehicle–track coupled vertical dynamics (the paper's Section 4 and Appendix): a vehicle of rigid
+//! bodies on its suspension, two Timoshenko rails on discrete support columns, Hertzian wheel–rail
+//! contact with a flat on one wheel, integrated with Zhai's explicit two-step method.
+//!
+//! Sign conventions, used everywhere in this module:
+//! - x along the track in the running direction, y lateral (positive to the right, looking forward),
+//!   z vertical, **positive downward** (Zhai's convention). Displacements are measured from the unloaded
+//!   configuration in which every wheel just touches the undeformed rail.
+//! - Roll φ turns the right side down: a point at lateral position y moves down by y·φ. Pitch θ turns
+//!   the front down: a point at x ahead of a body's centre moves down by x·θ.
+//! - Forces in springs and contacts are positive in compression. The wheel–rail force P ≥ 0 pushes the
+//!   wheel up and the rail down.
+//! - A flat's input e(s) ≥ 0 (m) lifts the wheel's contact surface off the rail: the compression is
+//!   δ = z_wheel − z_rail − e. s is the tread coordinate at the contact, measured from the flat's centre;
+//!   it grows as the wheel rolls, so the flat's leading side (s < 0) meets the rail first.
+
+pub mod params;
+
+pub use params::Simulation;
+pub use params::{
+    BeamTheory, ContactParams, HertzCoefficient, ImpactPosition, RailSection, RunParams, Side, SolverParams,
+    SpringDamper, SupportLayer, TrackParams, VehicleKind, VehicleParams,
+};

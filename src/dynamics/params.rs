@@ -1,0 +1,460 @@
+//! Parameters of a vehicle–track run, in SI units unless a field's name says otherwise. These structs are
+//! also the `vehicle`, `track`, `contact`, `solver` and `run` objects of a version-2 preset: every field
+//! has a documented default, a preset may leave any of them out, and unknown fields are refused.
+//!
+//! Defaults are the paper's CRH3C on slab track (Zhao et al., Appl. Sci. 2024, 14, 5956, Tables A1–A2).
+//! Where those tables are silent, the value and its source are given on the field.
+
+use serde::{Deserialize, Serialize};
+
+/// Standard gravity, m/s².
+pub const GRAVITY: f64 = 9.81;
+
+/// The whole description of a run except the flat and the speed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct Simulation {
+    pub vehicle: VehicleParams,
+    pub track: TrackParams,
+    pub contact: ContactParams,
+    pub solver: SolverParams,
+    pub run: RunParams,
+}
+
+/// Which vehicle model is built from [`VehicleParams`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum VehicleKind {
+    /// Car body, two bogies and four wheelsets (bounce, pitch and roll of body and bogies; bounce and
+    /// roll of the wheelsets).
+    #[default]
+    Full,
+    /// One wheelset under a sprung mass (half a bogie frame) on the primary suspension; the rest of the
+    /// vehicle's weight rests on the sprung mass as a constant load.
+    SingleWheelset,
+    /// One wheelset with the static axle load applied directly to it: no suspension.
+    UnsprungWheelset,
+}
+
+/// Vehicle masses, geometry and vertical suspension.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct VehicleParams {
+    pub kind: VehicleKind,
+    /// Car body mass, kg (Table A1: 47 236).
+    pub car_body_mass: f64,
+    /// Car body roll inertia about x, kg·m² (Table A1: 1 047 000).
+    pub car_body_roll_inertia: f64,
+    /// Car body pitch inertia about y, kg·m² (Table A1: 1 971 000).
+    pub car_body_pitch_inertia: f64,
+    /// Bogie frame mass, kg (Table A1: 2248).
+    pub bogie_mass: f64,
+    /// Bogie frame roll inertia, kg·m² (Table A1: 1190).
+    pub bogie_roll_inertia: f64,
+    /// Bogie frame pitch inertia, kg·m² (Table A1: 844).
+    pub bogie_pitch_inertia: f64,
+    /// Wheelset mass, kg (Table A1: 1517).
+    pub wheelset_mass: f64,
+    /// Wheelset roll inertia, kg·m² (Table A1: 693).
+    pub wheelset_roll_inertia: f64,
+    /// Nominal wheel rolling radius, m. 0.46 m: the CRH3's new 920 mm wheel (also the value of Shock and
+    /// Vibration 2020, 6878252, Table 2, for a Chinese high-speed EMU). A flat's own wheel radius is
+    /// used for its geometry; this one places the wheels.
+    pub wheel_radius: f64,
+    /// Axle spacing within a bogie, m (Table A1: 2.5).
+    pub wheelbase: f64,
+    /// Distance between the two bogie centres, m. 17.375 m: the Velaro/CRH3 bogie pivot distance
+    /// (Table A1 gives none).
+    pub bogie_centre_distance: f64,
+    /// Lateral distance between the two wheels' nominal contact points, m. 1.493 m: the rolling-circle
+    /// span of standard-gauge wheelsets with 1353 mm back-to-back (Adv. Civ. Eng. 2020, 4515319, Table 1).
+    pub contact_span: f64,
+    /// Lateral distance between the primary springs of one axle, m (Table A1: 2.0).
+    pub primary_span: f64,
+    /// Lateral distance between the air springs of one bogie, m (Table A1: 1.9).
+    pub secondary_span: f64,
+    /// Vertical stiffness of one primary (axle-box) spring, N/m (Table A1: 0.919 MN/m).
+    pub primary_stiffness: f64,
+    /// Damping of one primary vertical damper, N·s/m (Table A1: 100 kN·s/m).
+    pub primary_damping: f64,
+    /// Series stiffness of the primary damper's Maxwell element (its end bushes), N/m. Not in Table A1:
+    /// 5 MN/m, a common rubber end-bush rate; the damper then acts as a pure damper below
+    /// k/(2πc) ≈ 8 Hz and as a spring above.
+    pub primary_damper_series_stiffness: f64,
+    /// Vertical stiffness of one air spring, N/m. Not in Table A1: 0.24 MN/m (Shock and Vibration 2020,
+    /// 6878252, Table 2, high-speed EMU secondary suspension).
+    pub secondary_stiffness: f64,
+    /// Damping of one secondary vertical damper, N·s/m. Not in Table A1: 25 kN·s/m (same source).
+    pub secondary_damping: f64,
+    /// Series stiffness of the secondary damper's Maxwell element, N/m. Not in Table A1: 2.5 MN/m,
+    /// a common end-bush rate (corner frequency k/(2πc) ≈ 16 Hz).
+    pub secondary_damper_series_stiffness: f64,
+}
+
+impl Default for VehicleParams {
+    fn default() -> Self {
+        Self {
+            kind: VehicleKind::Full,
+            car_body_mass: 47_236.0,
+            car_body_roll_inertia: 1_047_000.0,
+            car_body_pitch_inertia: 1_971_000.0,
+            bogie_mass: 2248.0,
+            bogie_roll_inertia: 1190.0,
+            bogie_pitch_inertia: 844.0,
+            wheelset_mass: 1517.0,
+            wheelset_roll_inertia: 693.0,
+            wheel_radius: 0.46,
+            wheelbase: 2.5,
+            bogie_centre_distance: 17.375,
+            contact_span: 1.493,
+            primary_span: 2.0,
+            secondary_span: 1.9,
+            primary_stiffness: 0.919e6,
+            primary_damping: 100e3,
+            primary_damper_series_stiffness: 5e6,
+            secondary_stiffness: 0.24e6,
+            secondary_damping: 25e3,
+            secondary_damper_series_stiffness: 2.5e6,
+        }
+    }
+}
+
+impl VehicleParams {
+    /// Number of wheelsets of this vehicle kind.
+    pub fn wheelsets(&self) -> usize {
+        match self.kind {
+            VehicleKind::Full => 4,
+            VehicleKind::SingleWheelset | VehicleKind::UnsprungWheelset => 1,
+        }
+    }
+
+    /// Static load of one wheel on level track, N: the vehicle's weight shared equally by its wheels.
+    pub fn static_wheel_load(&self) -> f64 {
+        let total = self.car_body_mass + 2.0 * self.bogie_mass + 4.0 * self.wheelset_mass;
+        GRAVITY * total / 8.0
+    }
+}
+
+/// The rail's cross-section and material, for vertical bending.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RailSection {
+    /// Name for reports, e.g. "CHN60".
+    pub name: String,
+    /// Young's modulus, Pa.
+    pub youngs_modulus: f64,
+    /// Shear modulus, Pa.
+    pub shear_modulus: f64,
+    /// Cross-section area, m².
+    pub area: f64,
+    /// Second moment of area for vertical bending, m⁴.
+    pub second_moment: f64,
+    /// Density, kg/m³.
+    pub density: f64,
+    /// Timoshenko shear coefficient κ. 0.4, the common value for rails in vertical bending (published
+    /// values range 0.34–0.4).
+    pub shear_coefficient: f64,
+}
+
+impl RailSection {
+    /// CHN60: E 2.059e11 Pa, G 7.9e10 Pa, A 77.45 cm², I 3217 cm⁴, ρ 7830 kg/m³ (60.64 kg/m).
+    pub fn chn60() -> Self {
+        Self {
+            name: "CHN60".into(),
+            youngs_modulus: 2.059e11,
+            shear_modulus: 7.9e10,
+            area: 77.45e-4,
+            second_moment: 3217e-8,
+            density: 7830.0,
+            shear_coefficient: 0.4,
+        }
+    }
+
+    /// 60E1 (UIC60): A 76.70 cm², I 3038 cm⁴, 60.21 kg/m; steel as CHN60.
+    pub fn uic60e1() -> Self {
+        Self {
+            name: "60E1".into(),
+            area: 76.70e-4,
+            second_moment: 3038e-8,
+            density: 60.21 / 76.70e-4,
+            ..Self::chn60()
+        }
+    }
+
+    /// Mass per length, kg/m.
+    pub fn mass_per_length(&self) -> f64 {
+        self.density * self.area
+    }
+}
+
+impl Default for RailSection {
+    fn default() -> Self {
+        Self::chn60()
+    }
+}
+
+/// Beam theory of the rails.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum BeamTheory {
+    /// Shear deformation and rotary inertia (the paper's).
+    #[default]
+    Timoshenko,
+    /// Bending only, for comparison with classical results.
+    EulerBernoulli,
+}
+
+/// A spring with a parallel viscous damper.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpringDamper {
+    /// Stiffness, N/m.
+    pub stiffness: f64,
+    /// Damping, N·s/m.
+    pub damping: f64,
+}
+
+/// One mass of a support column and the spring–damper that carries it (towards the ground).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SupportLayer {
+    /// What the mass is ("slab", "sleeper", "ballast"), for reports.
+    pub name: String,
+    /// Mass of this layer per rail support, kg (must be positive: the explicit method needs it).
+    pub mass: f64,
+    /// The spring–damper under this mass, per rail support.
+    pub below: SpringDamper,
+}
+
+/// Track: two rails on discrete supports. Under each rail support a column: the pad, then the layers
+/// top down, the last one on rigid ground. No layers: rigid below the pads.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TrackParams {
+    /// Name for reports.
+    pub name: String,
+    pub rail: RailSection,
+    pub beam: BeamTheory,
+    /// Distance between rail supports, m (Table A2: fastener span 0.65 m).
+    pub support_spacing: f64,
+    /// The rail pad/fastener under one rail support (Table A2: 6.0e7 N/m, 3.63e4 N·s/m).
+    pub pad: SpringDamper,
+    /// The layers under the pads, top down.
+    pub layers: Vec<SupportLayer>,
+    /// Length of the modelled rails, m; simply supported at both ends, the vehicle in the middle.
+    pub length: f64,
+    /// Bending modes per rail (sin(kπx/L), k = 1..modes; with the Timoshenko beam as many rotation modes).
+    pub modes: usize,
+}
+
+impl TrackParams {
+    /// The paper's slab track (Table A2). The slab (6.50 × 2.55 × 0.20 m, 2300 kg/m³, 7625 kg) is lumped
+    /// per rail support: 20 supports per slab (10 fastener pairs), 381 kg each. CA mortar under it:
+    /// 5000 MN/m per slab (Shock and Vibration 2020, 6878252, Table 2, slab support stiffness), 2.5e8 N/m per
+    /// rail support; damping Table A2's C_s = 8.3e4 N·s/m, read as per rail support.
+    pub fn slab() -> Self {
+        let slab_mass = 6.50 * 2.55 * 0.20 * 2300.0;
+        let supports_per_slab = 2.0 * (6.50 / 0.65_f64).round();
+        Self {
+            name: "CRTS slab track (Table A2)".into(),
+            rail: RailSection::chn60(),
+            beam: BeamTheory::Timoshenko,
+            support_spacing: 0.65,
+            pad: SpringDamper {
+                stiffness: 6.0e7,
+                damping: 3.63e4,
+            },
+            layers: vec![SupportLayer {
+                name: "slab".into(),
+                mass: slab_mass / supports_per_slab,
+                below: SpringDamper {
+                    stiffness: 5.0e9 / supports_per_slab,
+                    damping: 8.3e4,
+                },
+            }],
+            length: 40.0,
+            modes: 200,
+        }
+    }
+
+    /// Zhai's standard ballasted track per rail support, sleeper spacing 0.6 m: pad 6.5e7 N/m and
+    /// 7.5e4 N·s/m; half sleeper 125.5 kg on ballast 1.3775e8 N/m, 5.88e4 N·s/m; ballast mass 531.4 kg on
+    /// subgrade 7.75e7 N/m, 3.115e4 N·s/m: the standard set of W. Zhai's vehicle–track coupled dynamics
+    /// for Chinese mainline ballasted track (W. Zhai, Vehicle–Track Coupled Dynamics: Theory and
+    /// Applications, Springer 2020). Other Zhai sources give ballast 2.4e8 N/m, subgrade 6.5e7 N/m.
+    pub fn ballasted() -> Self {
+        Self {
+            name: "ballasted track (Zhai)".into(),
+            support_spacing: 0.6,
+            pad: SpringDamper {
+                stiffness: 6.5e7,
+                damping: 7.5e4,
+            },
+            layers: vec![
+                SupportLayer {
+                    name: "sleeper".into(),
+                    mass: 125.5,
+                    below: SpringDamper {
+                        stiffness: 1.3775e8,
+                        damping: 5.88e4,
+                    },
+                },
+                SupportLayer {
+                    name: "ballast".into(),
+                    mass: 531.4,
+                    below: SpringDamper {
+                        stiffness: 7.75e7,
+                        damping: 3.115e4,
+                    },
+                },
+            ],
+            ..Self::slab()
+        }
+    }
+
+    /// Static stiffness of one support column (pad and layers in series), N/m.
+    pub fn support_static_stiffness(&self) -> f64 {
+        let flexibility: f64 =
+            1.0 / self.pad.stiffness + self.layers.iter().map(|l| 1.0 / l.below.stiffness).sum::<f64>();
+        1.0 / flexibility
+    }
+}
+
+impl Default for TrackParams {
+    fn default() -> Self {
+        Self::slab()
+    }
+}
+
+/// How the Hertz coefficient G of P = (δ/G)^(3/2) is chosen.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case", tag = "kind")]
+pub enum HertzCoefficient {
+    /// Zhai's formula for a conical tread: G = 4.57·R^−0.149·1e−8 m/N^(2/3).
+    #[default]
+    Conical,
+    /// Zhai's formula for a worn tread: G = 3.86·R^−0.115·1e−8 m/N^(2/3).
+    Worn,
+    /// A user value, m/N^(2/3).
+    Value { g: f64 },
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct ContactParams {
+    pub hertz: HertzCoefficient,
+}
+
+/// Time integration: Zhai's explicit two-step method.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SolverParams {
+    /// Time step, s. Refused above the stability limit of the model, which a run reports.
+    pub dt: f64,
+    /// Zhai's ψ (1/2 in the paper's method).
+    pub psi: f64,
+    /// Zhai's φ (1/2 in the paper's method).
+    pub phi: f64,
+    /// The contact stiffness in the stability estimate is taken at this multiple of the static wheel load.
+    pub stability_force_factor: f64,
+}
+
+impl Default for SolverParams {
+    fn default() -> Self {
+        Self {
+            dt: 2e-5,
+            psi: 0.5,
+            phi: 0.5,
+            stability_force_factor: 10.0,
+        }
+    }
+}
+
+/// Where the flat's impact lands relative to the rail supports.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case", tag = "at")]
+pub enum ImpactPosition {
+    /// Above a support.
+    Support,
+    /// Half-way between two supports.
+    Midspan,
+    /// A fraction of the span after a support (0 support, 0.5 mid-span).
+    Fraction { fraction: f64 },
+}
+
+impl Default for ImpactPosition {
+    fn default() -> Self {
+        ImpactPosition::Midspan
+    }
+}
+
+impl ImpactPosition {
+    /// Fraction of the span after a support, 0 … 1.
+    pub fn fraction(self) -> f64 {
+        match self {
+            ImpactPosition::Support => 0.0,
+            ImpactPosition::Midspan => 0.5,
+            ImpactPosition::Fraction { fraction } => fraction,
+        }
+    }
+}
+
+/// What a run simulates and records.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RunParams {
+    /// Rolled distance from the static start to the flat's leading end, m.
+    pub approach: f64,
+    /// Simulated time after the flat's trailing end has passed the contact, s (the decay of the impact).
+    pub after_impact: f64,
+    /// Where the flat's trailing end meets the rail (where the wheel lands), relative to the supports.
+    pub impact_at: ImpactPosition,
+    /// Which wheelset carries the flat (0 the leading one).
+    pub flat_wheelset: usize,
+    /// Which side carries the flat.
+    pub flat_side: Side,
+    /// Cut-off of the low-pass filter that defines P2, Hz.
+    pub p2_cutoff_hz: f64,
+    /// Keep every n-th step in the time histories (1: every step).
+    pub record_every: usize,
+}
+
+impl Default for RunParams {
+    fn default() -> Self {
+        Self {
+            approach: 0.3,
+            after_impact: 0.02,
+            impact_at: ImpactPosition::Midspan,
+            flat_wheelset: 0,
+            flat_side: Side::Right,
+            p2_cutoff_hz: 100.0,
+            record_every: 1,
+        }
+    }
+}
+
+/// A side of the vehicle, looking in the running direction.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum Side {
+    Left,
+    #[default]
+    Right,
+}
+
+impl Side {
+    /// Lateral sign: y = −b on the left, +b on the right.
+    pub fn sign(self) -> f64 {
+        match self {
+            Side::Left => -1.0,
+            Side::Right => 1.0,
+        }
+    }
+
+    pub fn index(self) -> usize {
+        match self {
+            Side::Left => 0,
+            Side::Right => 1,
+        }
+    }
+}
