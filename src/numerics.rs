@@ -196,6 +196,34 @@ pub fn nelder_mead(
     (simplex[best].clone(), values[best], evaluations)
 }
 
+/// Zero-phase low-pass filter: a second-order Butterworth section (bilinear transform, cut-off
+/// `cutoff_hz` at the sample step `dt`) run forward and then backward, so peaks stay where they are and
+/// the gain at the cut-off is 1/2 (−3 dB each way). Each pass starts at rest at its first sample.
+pub fn lowpass_zero_phase(signal: &[f64], dt: f64, cutoff_hz: f64) -> Vec<f64> {
+    let k = (std::f64::consts::PI * cutoff_hz * dt).tan();
+    let norm = 1.0 / (1.0 + std::f64::consts::SQRT_2 * k + k * k);
+    let b0 = k * k * norm;
+    let (b1, b2) = (2.0 * b0, b0);
+    let a1 = 2.0 * (k * k - 1.0) * norm;
+    let a2 = (1.0 - std::f64::consts::SQRT_2 * k + k * k) * norm;
+    let pass = |input: &mut Vec<f64>| {
+        let Some(&first) = input.first() else { return };
+        let (mut x1, mut x2, mut y1, mut y2) = (first, first, first, first);
+        for v in input.iter_mut() {
+            let x0 = *v;
+            let y0 = b0 * x0 + b1 * x1 + b2 * x2 - a1 * y1 - a2 * y2;
+            (x2, x1, y2, y1) = (x1, x0, y1, y0);
+            *v = y0;
+        }
+    };
+    let mut out = signal.to_vec();
+    pass(&mut out);
+    out.reverse();
+    pass(&mut out);
+    out.reverse();
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -253,5 +281,23 @@ mod tests {
     fn sampled_minimum_at_interval_end() {
         let (x, v) = sampled_minimum(|x| x, 0.0, 1.0, 5);
         assert_eq!((x, v), (0.0, 0.0));
+    }
+
+    #[test]
+    fn lowpass_passes_dc_halves_the_cutoff_and_stops_high_frequencies() {
+        let dt = 1e-4;
+        let tone = |f: f64| -> f64 {
+            let x: Vec<f64> = (0..20_000)
+                .map(|i| (2.0 * std::f64::consts::PI * f * i as f64 * dt).sin())
+                .collect();
+            let y = lowpass_zero_phase(&x, dt, 100.0);
+            // Amplitude in the middle, away from the ends.
+            y[5_000..15_000].iter().fold(0.0f64, |m, v| m.max(v.abs()))
+        };
+        assert!((tone(5.0) - 1.0).abs() < 0.01);
+        assert!((tone(100.0) - 0.5).abs() < 0.01, "{}", tone(100.0));
+        assert!(tone(1000.0) < 0.01);
+        let step = lowpass_zero_phase(&[3.0; 100], dt, 100.0);
+        assert!(step.iter().all(|v| (v - 3.0).abs() < 1e-12));
     }
 }

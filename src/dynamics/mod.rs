@@ -14,10 +14,41 @@
 //!   δ = z_wheel − z_rail − e. s is the tread coordinate at the contact, measured from the flat's centre;
 //!   it grows as the wheel rolls, so the flat's leading side (s < 0) meets the rail first.
 
+pub mod excitation;
+pub mod hertz;
+pub mod integrator;
+pub mod model;
 pub mod params;
+pub mod rail;
+pub mod receptance;
+pub mod run;
+pub mod stability;
+pub mod statics;
+pub mod validate;
+pub mod vehicle;
 
-pub use params::Simulation;
+pub use excitation::{FlatInput, FlatSource, InputMode};
 pub use params::{
-    BeamTheory, ContactParams, HertzCoefficient, ImpactPosition, RailSection, RunParams, Side, SolverParams,
-    SpringDamper, SupportLayer, TrackParams, VehicleKind, VehicleParams,
+    BeamTheory, ContactParams, HertzCoefficient, ImpactPosition, RailSection, RunParams, Side, Simulation,
+    SolverParams, SpringDamper, SupportLayer, TrackParams, VehicleKind, VehicleParams,
 };
+pub use receptance::{Receptance, ReceptancePoint, Resonance, receptance};
+pub use run::{Control, Histories, RunOutput, RunSummary, simulate};
+
+#[derive(Debug, thiserror::Error)]
+pub enum DynamicsError {
+    #[error("{parameter} = {value} is outside {allowed}")]
+    Invalid {
+        parameter: String,
+        value: f64,
+        allowed: String,
+    },
+    #[error(
+        "time step {dt} s is above the stability limit {limit:.3e} s of this model ({stiffest}); use --dt {limit:.3e} or less"
+    )]
+    Unstable { dt: f64, limit: f64, stiffest: String },
+    #[error("the run diverged at t = {time} s ({what}); reduce the time step")]
+    Diverged { time: f64, what: String },
+    #[error("cancelled")]
+    Cancelled,
+}

@@ -1,0 +1,74 @@
+//! The normal wheel–rail force: Hertz's law without tension, P = (δ/G)^(3/2) for δ > 0, else 0.
+
+use super::params::HertzCoefficient;
+
+/// Zhai's Hertz coefficient G for a conical tread, m/N^(2/3): G = 4.57·R^−0.149·1e−8 (R in m).
+pub fn zhai_conical(wheel_radius: f64) -> f64 {
+    4.57 * wheel_radius.powf(-0.149) * 1e-8
+}
+
+/// Zhai's Hertz coefficient G for a worn tread, m/N^(2/3): G = 3.86·R^−0.115·1e−8 (R in m).
+pub fn zhai_worn(wheel_radius: f64) -> f64 {
+    3.86 * wheel_radius.powf(-0.115) * 1e-8
+}
+
+impl HertzCoefficient {
+    /// G in m/N^(2/3) for a wheel of `wheel_radius` (m).
+    pub fn value(self, wheel_radius: f64) -> f64 {
+        match self {
+            HertzCoefficient::Conical => zhai_conical(wheel_radius),
+            HertzCoefficient::Worn => zhai_worn(wheel_radius),
+            HertzCoefficient::Value { g } => g,
+        }
+    }
+}
+
+/// Contact force for the compression `delta` (m), N: zero when the surfaces separate.
+#[inline]
+pub fn force(delta: f64, g: f64) -> f64 {
+    if delta > 0.0 {
+        let r = delta / g;
+        r * r.sqrt()
+    } else {
+        0.0
+    }
+}
+
+/// Compression under the force `p` (N), m: the inverse of [`force`] for p ≥ 0.
+pub fn compression(p: f64, g: f64) -> f64 {
+    g * p.max(0.0).powf(2.0 / 3.0)
+}
+
+/// Tangent stiffness dP/dδ at the force `p`, N/m: (3/2)·P^(1/3)/G.
+pub fn tangent_stiffness(p: f64, g: f64) -> f64 {
+    1.5 * p.max(0.0).cbrt() / g
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn force_and_compression_are_inverse_and_never_pull() {
+        let g = zhai_conical(0.46);
+        for p in [1e3, 7e4, 3e5] {
+            let d = compression(p, g);
+            assert!((force(d, g) - p).abs() < 1e-9 * p);
+            // dP/dδ against a central difference.
+            let h = 1e-9;
+            let numeric = (force(d + h, g) - force(d - h, g)) / (2.0 * h);
+            assert!((numeric / tangent_stiffness(p, g) - 1.0).abs() < 1e-5);
+        }
+        assert_eq!(force(-1e-6, g), 0.0);
+        assert_eq!(force(0.0, g), 0.0);
+    }
+
+    #[test]
+    fn zhai_coefficients_for_a_460_mm_wheel() {
+        // Hand evaluation: 0.46^−0.149 = 1.1226, 0.46^−0.115 = 1.0934.
+        assert!((zhai_conical(0.46) / 5.130e-8 - 1.0).abs() < 1e-3);
+        assert!((zhai_worn(0.46) / 4.221e-8 - 1.0).abs() < 1e-3);
+        // A 70.9 kN static wheel load compresses the conical contact by about 88 µm.
+        assert!((compression(70.9e3, zhai_conical(0.46)) / 88.0e-6 - 1.0).abs() < 0.01);
+    }
+}

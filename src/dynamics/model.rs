@@ -1,0 +1,310 @@
+//! The coupled vehicle–track system as the integrator sees it: one flat DOF vector, a diagonal mass,
+//! and the forces of every element evaluated from the state. This is the hot loop: mode shapes at the
+//! supports are precomputed, nothing is allocated per step, and each support row is read once.
+
+use super::excitation::Excitation;
+use super::hertz;
+use super::integrator::System;
+use super::params::{BeamTheory, SpringDamper, TrackParams};
+use super::rail::RailModes;
+use super::vehicle::{Element, Vehicle};
+
+/// Where each part's DOFs sit in the state vector.
+#[derive(Debug, Clone, Copy)]
+pub struct Layout {
+    pub vehicle: usize,
+    /// First DOF of each rail's modal block (left, right): n deflection modes, then n rotation modes.
+    pub rail: [usize; 2],
+    /// First DOF of each rail's support masses: support i, layer l at base + i·layers + l.
+    pub supports: [usize; 2],
+    pub layers: usize,
+    pub total: usize,
+}
+
+/// The flat on one wheel: its input table and where the wheel is on it at t = 0.
+#[derive(Debug, Clone)]
+pub struct FlatOnWheel {
+    pub wheel: usize,
+    pub excitation: Excitation,
+    /// Tread coordinate at the contact at t = 0, m; it grows with the rolled distance.
+    pub s0: f64,
+}
+
+#[derive(Debug, Clone)]
+pub struct Model {
+    pub vehicle: Vehicle,
+    pub rail: RailModes,
+    pub support_x: Vec<f64>,
+    /// sin(λ_k x_i), support-major: row i holds the n modes at support i.
+    pub support_shapes: Vec<f64>,
+    pub pad: SpringDamper,
+    /// (mass, stiffness below, damping below) per layer, top down.
+    pub layers: Vec<(f64, f64, f64)>,
+    pub layout: Layout,
+    pub inv_mass: Vec<f64>,
+    pub speed: f64,
+    /// Leading wheel's position at t = 0, m.
+    pub lead_x0: f64,
+    pub hertz_g: f64,
+    /// Nominal wheel radius, m (for the wheel's rotation angle).
+    pub wheel_radius: f64,
+    pub flat: Option<FlatOnWheel>,
+    /// The support whose pad force is recorded (on the flat wheel's rail).
+    pub watched_support: (usize, usize),
+    /// Per-mode stiffness terms: (L/2)κGAλ², (L/2)κGAλ, (L/2)(EIλ² + κGA); or (L/2)EIλ⁴ in the first.
+    mode_terms: Vec<[f64; 3]>,
+    /// Maxwell elements: connection index, current force, damping.
+    maxwell: Vec<(usize, f64, f64, f64)>,
+    wheel_shapes: Vec<f64>,
+    modal_force: Vec<f64>,
+    /// Outputs of the last force evaluation.
+    pub wheel_force: Vec<f64>,
+    pub wheel_rail_displacement: Vec<f64>,
+    pub flat_input: f64,
+    pub pad_force: f64,
+}
+
+impl Model {
+    pub fn new(
+        vehicle: Vehicle,
+        track: &TrackParams,
+        speed: f64,
+        lead_x0: f64,
+        hertz_g: f64,
+        flat: Option<FlatOnWheel>,
+    ) -> Self {
+        let rail = RailModes::new(track);
+        let n = rail.modes();
+        let support_x = support_positions(track);
+        let count = support_x.len();
+        let mut support_shapes = vec![0.0; count * n];
+        for (i, &x) in support_x.iter().enumerate() {
+            rail.shapes_into(x, &mut support_shapes[i * n..(i + 1) * n]);
+        }
+        let nl = track.layers.len();
+        let nv = vehicle.dofs();
+        let rd = rail.dofs();
+        let layout = Layout {
+            vehicle: nv,
+            rail: [nv, nv + rd],
+            supports: [nv + 2 * rd, nv + 2 * rd + count * nl],
+            layers: nl,
+            total: nv + 2 * rd + 2 * count * nl,
+        };
+        let mut mass = vehicle.masses();
+        for _ in 0..2 {
+            mass.extend(std::iter::repeat_n(rail.deflection_mass, n));
+            if rail.theory == BeamTheory::Timoshenko {
+                mass.extend(std::iter::repeat_n(rail.rotation_inertia, n));
+            }
+        }
+        for _ in 0..2 * count {
+            mass.extend(track.layers.iter().map(|l| l.mass));
+        }
+        let half = rail.length / 2.0;
+        let (ga, ei) = (rail.shear_rigidity, rail.bending_rigidity);
+        let mode_terms = rail
+            .wavenumbers
+            .iter()
+            .map(|&lam| match rail.theory {
+                BeamTheory::Timoshenko => [half * ga * lam * lam, half * ga * lam, half * (ei * lam * lam + ga)],
+                BeamTheory::EulerBernoulli => [half * ei * lam.powi(4), 0.0, 0.0],
+            })
+            .collect();
+        let maxwell = vehicle
+            .connections
+            .iter()
+            .enumerate()
+            .filter_map(|(i, c)| match c.element {
+                Element::Maxwell {
+                    series_stiffness,
+                    damping,
+                } => Some((i, 0.0, series_stiffness, damping)),
+                Element::Kelvin { .. } => None,
+            })
+            .collect();
+        let wheels = vehicle.wheels.len();
+        let watched_support = match &flat {
+            Some(f) => {
+                let side = vehicle.wheels[f.wheel].side.index();
+                let x_impact = lead_x0 + vehicle.wheels[f.wheel].offset + (f.excitation.half_length - f.s0);
+                let i = support_x
+                    .iter()
+                    .enumerate()
+                    .min_by(|a, b| (a.1 - x_impact).abs().total_cmp(&(b.1 - x_impact).abs()))
+                    .map_or(0, |(i, _)| i);
+                (side, i)
+            }
+            None => (1, count / 2),
+        };
+        Self {
+            vehicle,
+            rail,
+            support_x,
+            support_shapes,
+            pad: track.pad,
+            layers: track
+                .layers
+                .iter()
+                .map(|l| (l.mass, l.below.stiffness, l.below.damping))
+                .collect(),
+            layout,
+            inv_mass: mass.iter().map(|m| 1.0 / m).collect(),
+            speed,
+            lead_x0,
+            hertz_g,
+            wheel_radius: 0.46,
+            flat,
+            watched_support,
+            mode_terms,
+            maxwell,
+            wheel_shapes: vec![0.0; wheels * n],
+            modal_force: vec![0.0; n],
+            wheel_force: vec![0.0; wheels],
+            wheel_rail_displacement: vec![0.0; wheels],
+            flat_input: 0.0,
+            pad_force: 0.0,
+        }
+    }
+
+    /// Position of wheel `w` along the rail at time t, m.
+    pub fn wheel_x(&self, w: usize, t: f64) -> f64 {
+        self.lead_x0 + self.speed * t + self.vehicle.wheels[w].offset
+    }
+
+    /// The flat's input at the flat wheel at time t, m.
+    pub fn flat_input_at(&self, t: f64) -> f64 {
+        self.flat
+            .as_ref()
+            .map_or(0.0, |f| f.excitation.at(f.s0 + self.speed * t))
+    }
+
+    /// The Maxwell dampers' forces (their internal state), N.
+    pub fn maxwell_forces(&self) -> impl Iterator<Item = f64> + '_ {
+        self.maxwell.iter().map(|m| m.1)
+    }
+}
+
+/// Rail supports at equal spacing, centred on the modelled rail.
+pub fn support_positions(track: &TrackParams) -> Vec<f64> {
+    let count = (track.length / track.support_spacing).floor().max(1.0) as usize;
+    let first = 0.5 * (track.length - (count - 1) as f64 * track.support_spacing);
+    (0..count).map(|i| first + i as f64 * track.support_spacing).collect()
+}
+
+#[inline]
+fn dot2(row: &[f64], q: &[f64], qd: &[f64]) -> (f64, f64) {
+    let (mut u, mut ud) = (0.0, 0.0);
+    for ((&s, &a), &b) in row.iter().zip(q).zip(qd) {
+        u += s * a;
+        ud += s * b;
+    }
+    (u, ud)
+}
+
+#[inline]
+fn axpy(y: &mut [f64], alpha: f64, x: &[f64]) {
+    for (yi, &xi) in y.iter_mut().zip(x) {
+        *yi += alpha * xi;
+    }
+}
+
+impl System for Model {
+    fn dofs(&self) -> usize {
+        self.layout.total
+    }
+
+    fn accelerations(&mut self, t: f64, x: &[f64], v: &[f64], a: &mut [f64]) {
+        let n = self.rail.modes();
+        let nv = self.layout.vehicle;
+        a.fill(0.0);
+        a[..nv].copy_from_slice(&self.vehicle.loads);
+        let mut mx = 0;
+        for (ci, c) in self.vehicle.connections.iter().enumerate() {
+            let force = match c.element {
+                Element::Kelvin { stiffness, damping } => {
+                    stiffness * (c.upper.eval(x) - c.lower.eval(x)) + damping * (c.upper.eval(v) - c.lower.eval(v))
+                }
+                Element::Maxwell { .. } => {
+                    debug_assert_eq!(self.maxwell[mx].0, ci);
+                    mx += 1;
+                    self.maxwell[mx - 1].1
+                }
+            };
+            c.upper.apply(-force, a);
+            c.lower.apply(force, a);
+        }
+        for w in 0..self.vehicle.wheels.len() {
+            let xw = self.wheel_x(w, t);
+            self.rail.shapes_into(xw, &mut self.wheel_shapes[w * n..(w + 1) * n]);
+        }
+        self.flat_input = self.flat_input_at(t);
+        let (kp, cp) = (self.pad.stiffness, self.pad.damping);
+        let nl = self.layout.layers;
+        let timoshenko = self.rail.theory == BeamTheory::Timoshenko;
+        for r in 0..2 {
+            let rb = self.layout.rail[r];
+            let (q, qd) = (&x[rb..rb + n], &v[rb..rb + n]);
+            let q_force = &mut self.modal_force;
+            q_force.fill(0.0);
+            let sb = self.layout.supports[r];
+            for (i, row) in self.support_shapes.chunks_exact(n).enumerate() {
+                let (u, ud) = dot2(row, q, qd);
+                let base = sb + i * nl;
+                let (z1, z1d) = if nl > 0 { (x[base], v[base]) } else { (0.0, 0.0) };
+                let pad = kp * (u - z1) + cp * (ud - z1d);
+                if (r, i) == self.watched_support {
+                    self.pad_force = pad;
+                }
+                axpy(q_force, -pad, row);
+                let mut above = pad;
+                for (l, &(_, k, c)) in self.layers.iter().enumerate() {
+                    let j = base + l;
+                    let (zn, zdn) = if l + 1 < nl { (x[j + 1], v[j + 1]) } else { (0.0, 0.0) };
+                    let below = k * (x[j] - zn) + c * (v[j] - zdn);
+                    a[j] += above - below;
+                    above = below;
+                }
+            }
+            for (w, wheel) in self.vehicle.wheels.iter().enumerate() {
+                if wheel.side.index() != r {
+                    continue;
+                }
+                let shape = &self.wheel_shapes[w * n..(w + 1) * n];
+                let u: f64 = shape.iter().zip(q).map(|(s, q)| s * q).sum();
+                let e = match &self.flat {
+                    Some(f) if f.wheel == w => self.flat_input,
+                    _ => 0.0,
+                };
+                let p = hertz::force(wheel.point.eval(x) - u - e, self.hertz_g);
+                self.wheel_force[w] = p;
+                self.wheel_rail_displacement[w] = u;
+                wheel.point.apply(-p, a);
+                axpy(q_force, p, shape);
+            }
+            for k in 0..n {
+                let [kqq, kqw, kww] = self.mode_terms[k];
+                if timoshenko {
+                    let wk = x[rb + n + k];
+                    a[rb + k] = q_force[k] - kqq * q[k] + kqw * wk;
+                    a[rb + n + k] = -kww * wk + kqw * q[k];
+                } else {
+                    a[rb + k] = q_force[k] - kqq * q[k];
+                }
+            }
+        }
+        for (ai, &im) in a.iter_mut().zip(&self.inv_mass) {
+            *ai *= im;
+        }
+    }
+
+    fn after_step(&mut self, dt: f64, _x: &[f64], v: &[f64]) {
+        // dF/dt = k·(v_rel − F/c), advanced exactly for v_rel held over the step (stable for any step).
+        for m in &mut self.maxwell {
+            let c = &self.vehicle.connections[m.0];
+            let rate = c.upper.eval(v) - c.lower.eval(v);
+            let decay = (-dt * m.2 / m.3).exp();
+            m.1 = m.1 * decay + m.3 * rate * (1.0 - decay);
+        }
+    }
+}

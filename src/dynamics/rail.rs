@@ -1,0 +1,183 @@
+//! One rail as a simply supported beam of length L in modal coordinates: deflection
+//! u(x, t) = Σ q_k(t)·sin(λ_k x), cross-section rotation φ(x, t) = Σ w_k(t)·cos(λ_k x), λ_k = kπ/L.
+//!
+//! Projecting the Timoshenko equations ρA·ü − κGA·(u'' − φ') = f and ρI·φ̈ − EI·φ'' − κGA·(u' − φ) = 0
+//! onto the modes gives, per mode (m_q = ρA·L/2, m_w = ρI·L/2):
+//!
+//! m_q·q̈_k + (L/2)·κGA·(λ_k²·q_k − λ_k·w_k) = Σ_j F_j·sin(λ_k x_j)
+//! m_w·ẅ_k + (L/2)·((EI·λ_k² + κGA)·w_k − κGA·λ_k·q_k) = 0
+//!
+//! and for the Euler–Bernoulli beam m_q·q̈_k + (L/2)·EI·λ_k⁴·q_k = Σ_j F_j·sin(λ_k x_j)
+//! (forces F_j positive downward, at x_j).
+
+use super::params::{BeamTheory, TrackParams};
+
+#[derive(Debug, Clone)]
+pub struct RailModes {
+    pub length: f64,
+    pub theory: BeamTheory,
+    /// λ_k = kπ/L, k = 1..n.
+    pub wavenumbers: Vec<f64>,
+    /// Modal mass of the deflection modes, ρA·L/2, kg.
+    pub deflection_mass: f64,
+    /// Modal inertia of the rotation modes, ρI·L/2, kg·m².
+    pub rotation_inertia: f64,
+    /// κGA, N.
+    pub shear_rigidity: f64,
+    /// EI, N·m².
+    pub bending_rigidity: f64,
+}
+
+impl RailModes {
+    pub fn new(track: &TrackParams) -> Self {
+        let r = &track.rail;
+        let l = track.length;
+        Self {
+            length: l,
+            theory: track.beam,
+            wavenumbers: (1..=track.modes).map(|k| k as f64 * std::f64::consts::PI / l).collect(),
+            deflection_mass: r.density * r.area * l / 2.0,
+            rotation_inertia: r.density * r.second_moment * l / 2.0,
+            shear_rigidity: r.shear_coefficient * r.shear_modulus * r.area,
+            bending_rigidity: r.youngs_modulus * r.second_moment,
+        }
+    }
+
+    pub fn modes(&self) -> usize {
+        self.wavenumbers.len()
+    }
+
+    /// Degrees of freedom per rail: deflection modes, and rotation modes for the Timoshenko beam.
+    pub fn dofs(&self) -> usize {
+        match self.theory {
+            BeamTheory::Timoshenko => 2 * self.modes(),
+            BeamTheory::EulerBernoulli => self.modes(),
+        }
+    }
+
+    /// sin(λ_k x) for every mode into `out`, by the Chebyshev recurrence sin((k+1)θ) = 2cosθ·sin(kθ) −
+    /// sin((k−1)θ): one sine and one cosine per point instead of one sine per mode.
+    pub fn shapes_into(&self, x: f64, out: &mut [f64]) {
+        let theta = std::f64::consts::PI * x / self.length;
+        let (s1, c1) = theta.sin_cos();
+        let two_c = 2.0 * c1;
+        let (mut prev, mut cur) = (0.0, s1);
+        for o in out.iter_mut() {
+            *o = cur;
+            let next = two_c * cur - prev;
+            prev = cur;
+            cur = next;
+        }
+    }
+
+    /// λ_k·cos(λ_k x) for every mode: the slope of each deflection mode at x.
+    pub fn slopes_into(&self, x: f64, out: &mut [f64]) {
+        for (o, &lam) in out.iter_mut().zip(&self.wavenumbers) {
+            *o = lam * (lam * x).cos();
+        }
+    }
+
+    /// Static stiffness of deflection mode k (rotation eliminated), N/m of modal amplitude:
+    /// (L/2)·κGA·EI·λ⁴/(EI·λ² + κGA) for Timoshenko, (L/2)·EI·λ⁴ for Euler–Bernoulli.
+    pub fn static_stiffness(&self, k: usize) -> f64 {
+        let lam = self.wavenumbers[k];
+        let half = self.length / 2.0;
+        let (ga, ei) = (self.shear_rigidity, self.bending_rigidity);
+        match self.theory {
+            BeamTheory::Timoshenko => half * ga * ei * lam.powi(4) / (ei * lam * lam + ga),
+            BeamTheory::EulerBernoulli => half * ei * lam.powi(4),
+        }
+    }
+
+    /// Static rotation amplitude of mode k for a deflection amplitude q: κGA·λ·q/(EI·λ² + κGA).
+    pub fn static_rotation(&self, k: usize, q: f64) -> f64 {
+        let lam = self.wavenumbers[k];
+        let (ga, ei) = (self.shear_rigidity, self.bending_rigidity);
+        ga * lam * q / (ei * lam * lam + ga)
+    }
+
+    /// Squared natural frequencies (rad²/s²) of mode k of the free beam: the two roots of the 2×2
+    /// Timoshenko block (bending, then shear), or the single Euler–Bernoulli one (twice).
+    pub fn block_frequencies_sq(&self, k: usize) -> (f64, f64) {
+        let lam = self.wavenumbers[k];
+        let half = self.length / 2.0;
+        let (ga, ei) = (self.shear_rigidity, self.bending_rigidity);
+        match self.theory {
+            BeamTheory::Timoshenko => {
+                // det(K − ω²M) = 0 with K = (L/2)[[κGAλ², −κGAλ], [−κGAλ, EIλ² + κGA]], M = diag(m_q, m_w).
+                let (kqq, kqw, kww) = (half * ga * lam * lam, -half * ga * lam, half * (ei * lam * lam + ga));
+                let (mq, mw) = (self.deflection_mass, self.rotation_inertia);
+                let b = kqq / mq + kww / mw;
+                let c = (kqq * kww - kqw * kqw) / (mq * mw);
+                let disc = (b * b - 4.0 * c).max(0.0).sqrt();
+                (0.5 * (b - disc), 0.5 * (b + disc))
+            }
+            BeamTheory::EulerBernoulli => {
+                let w2 = half * ei * lam.powi(4) / self.deflection_mass;
+                (w2, w2)
+            }
+        }
+    }
+}
+
+/// First natural frequency of a simply supported beam of span `span`, Hz: the pinned–pinned frequency
+/// of a rail on supports of that spacing (the lower root of the Timoshenko block with λ = π/span).
+pub fn pinned_pinned_frequency(track: &TrackParams) -> f64 {
+    let beam = RailModes::new(&TrackParams {
+        length: track.support_spacing,
+        modes: 1,
+        ..track.clone()
+    });
+    beam.block_frequencies_sq(0).0.sqrt() / (2.0 * std::f64::consts::PI)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn recurrence_matches_direct_sines() {
+        let modes = RailModes::new(&TrackParams::default());
+        let mut out = vec![0.0; modes.modes()];
+        for x in [0.0, 0.37, 13.3, 39.99] {
+            modes.shapes_into(x, &mut out);
+            for (k, &s) in out.iter().enumerate() {
+                assert!((s - (modes.wavenumbers[k] * x).sin()).abs() < 1e-11, "mode {k} at {x}");
+            }
+        }
+    }
+
+    #[test]
+    fn timoshenko_tends_to_euler_bernoulli_for_long_waves_and_lies_below() {
+        let track = TrackParams::default();
+        let t = RailModes::new(&track);
+        let e = RailModes::new(&TrackParams {
+            beam: BeamTheory::EulerBernoulli,
+            ..track
+        });
+        let ratio = |k: usize| t.block_frequencies_sq(k).0 / e.block_frequencies_sq(k).0;
+        assert!((ratio(0) - 1.0).abs() < 1e-4, "{}", ratio(0));
+        assert!(
+            ratio(150) < 0.8,
+            "shear and rotary inertia soften short waves: {}",
+            ratio(150)
+        );
+        // Static stiffness: the Timoshenko beam is the Euler beam in series with the shear flexibility.
+        let k = 100;
+        let series =
+            1.0 / (1.0 / e.static_stiffness(k) + 1.0 / (t.length / 2.0 * t.shear_rigidity * t.wavenumbers[k].powi(2)));
+        assert!((t.static_stiffness(k) / series - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn pinned_pinned_frequency_of_chn60_at_065_m() {
+        // Euler–Bernoulli closed form (π/a)²·sqrt(EI/ρA)/(2π) = 1229 Hz; shear and rotary inertia lower it.
+        let f = pinned_pinned_frequency(&TrackParams::default());
+        let r = super::super::params::RailSection::chn60();
+        let eb = (std::f64::consts::PI / 0.65).powi(2)
+            * (r.youngs_modulus * r.second_moment / r.mass_per_length()).sqrt()
+            / (2.0 * std::f64::consts::PI);
+        assert!((eb - 1229.0).abs() < 2.0, "{eb}");
+        assert!(f < eb && f > 0.8 * eb, "{f} against {eb}");
+    }
+}

@@ -1,0 +1,359 @@
+//! One run: place the vehicle so the flat lands where asked, start from the computed static
+//! equilibrium, integrate until the impact has decayed, and measure P1, contact loss and P2.
+
+use super::DynamicsError;
+use super::excitation::{Excitation, FlatInput};
+use super::integrator::Zhai;
+use super::model::{FlatOnWheel, Model, support_positions};
+use super::params::Simulation;
+use super::receptance::equivalent_track;
+use super::statics::equilibrium;
+use super::vehicle::Vehicle;
+use super::{stability, validate};
+use serde::Serialize;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+
+/// Progress and cancel, shared between a run and whoever watches it.
+#[derive(Default, Debug)]
+pub struct Control {
+    cancelled: AtomicBool,
+    progress_bits: AtomicU64,
+}
+
+impl Control {
+    pub fn cancel(&self) {
+        self.cancelled.store(true, Ordering::Relaxed);
+    }
+    pub fn is_cancelled(&self) -> bool {
+        self.cancelled.load(Ordering::Relaxed)
+    }
+    /// Fraction done, 0 … 1.
+    pub fn progress(&self) -> f64 {
+        f64::from_bits(self.progress_bits.load(Ordering::Relaxed))
+    }
+    pub fn set_progress(&self, fraction: f64) {
+        self.progress_bits
+            .store(fraction.clamp(0.0, 1.0).to_bits(), Ordering::Relaxed);
+    }
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct RunOutput {
+    pub summary: RunSummary,
+    pub histories: Histories,
+}
+
+/// All SI (N, s, m, rad).
+#[derive(Debug, Clone, Serialize)]
+pub struct RunSummary {
+    /// Peak wheel–rail force of the flat wheel, N.
+    pub p1: f64,
+    pub p1_time: f64,
+    /// Minimum force of the flat wheel, N.
+    pub min_force: f64,
+    /// Total time without contact at the flat wheel, s.
+    pub contact_loss: f64,
+    /// Static load of the flat wheel from the equilibrium, N.
+    pub static_load: f64,
+    /// Peak of the flat wheel's force low-passed at `run.p2_cutoff_hz`, N.
+    pub p2: f64,
+    /// Jenkins' P2 for the flat's equivalent dip angle, N (None without a flat).
+    pub p2_jenkins: Option<f64>,
+    /// Total equivalent dip angle 2α of the flat, rad.
+    pub dip_angle: f64,
+    pub dofs: usize,
+    pub steps: usize,
+    pub dt: f64,
+    /// The stability limit estimated before the run, s.
+    pub dt_limit: f64,
+    pub simulated: f64,
+    pub wall: f64,
+}
+
+/// Time histories, one sample every `run.record_every` steps. Wheel index = 2·wheelset + side index.
+#[derive(Debug, Clone, Serialize, Default)]
+pub struct Histories {
+    pub time: Vec<f64>,
+    pub wheel_force: Vec<Vec<f64>>,
+    pub wheelset_displacement: Vec<Vec<f64>>,
+    pub wheelset_acceleration: Vec<Vec<f64>>,
+    pub bogie_displacement: Vec<Vec<f64>>,
+    pub bogie_acceleration: Vec<Vec<f64>>,
+    pub car_body_displacement: Vec<f64>,
+    pub car_body_acceleration: Vec<f64>,
+    /// Rail under the flat wheel, m.
+    pub rail_displacement: Vec<f64>,
+    /// Force of the pad nearest the impact point, N.
+    pub pad_force: Vec<f64>,
+    pub flat_wheel_x: Vec<f64>,
+    /// The flat's input e at the flat wheel, m.
+    pub flat_input: Vec<f64>,
+    /// Wheel rotation from the flat centre at the bottom, rad.
+    pub flat_angle: Vec<f64>,
+}
+
+/// Distance kept between every wheel and the rail's simply supported ends, m.
+const END_MARGIN: f64 = 5.0;
+
+/// Where the run puts things: the leading wheel at t = 0, the flat's tread coordinate at t = 0, the end.
+struct Placement {
+    lead_x0: f64,
+    s0: f64,
+    t_end: f64,
+}
+
+fn place(
+    sim: &Simulation,
+    vehicle: &Vehicle,
+    flat_wheel: usize,
+    half: f64,
+    speed: f64,
+) -> Result<Placement, DynamicsError> {
+    let run = &sim.run;
+    let track = &sim.track;
+    let supports = support_positions(track);
+    let offsets: Vec<f64> = vehicle.wheels.iter().map(|w| w.offset).collect();
+    let rear = offsets.iter().copied().fold(0.0, f64::min);
+    let after = speed * run.after_impact;
+    let rolled = run.approach + 2.0 * half + after;
+    // At landing, the vehicle's middle sits where the rest of the run is centred on the rail.
+    let target = 0.5 * track.length - 0.5 * after + offsets[flat_wheel] - 0.5 * rear;
+    let a = track.support_spacing;
+    let i = ((target - supports[0]) / a)
+        .round()
+        .clamp(0.0, (supports.len() - 1) as f64);
+    let x_land = supports[0] + i * a + run.impact_at.fraction() * a;
+    let x_flat0 = x_land - 2.0 * half - run.approach;
+    let lead_x0 = x_flat0 - offsets[flat_wheel];
+    let first = lead_x0 + rear;
+    let last = lead_x0 + rolled;
+    if first < END_MARGIN || last > track.length - END_MARGIN {
+        let need = (rolled - rear) + 2.0 * END_MARGIN + 2.0 * a;
+        return Err(DynamicsError::Invalid {
+            parameter: "track.length".into(),
+            value: track.length,
+            allowed: format!(
+                "at least {need:.1} m for this vehicle, speed and run (wheels stay {END_MARGIN} m from the ends)"
+            ),
+        });
+    }
+    Ok(Placement {
+        lead_x0,
+        s0: -half - run.approach,
+        t_end: rolled / speed,
+    })
+}
+
+/// One run at `speed` (m/s).
+pub fn simulate(sim: &Simulation, flat: &FlatInput, speed: f64, control: &Control) -> Result<RunOutput, DynamicsError> {
+    let started = std::time::Instant::now();
+    validate::simulation(sim)?;
+    validate::positive("speed (m/s)", speed, "> 0 and finite")?;
+    let vehicle = Vehicle::new(&sim.vehicle);
+    let flat_wheel = 2 * sim.run.flat_wheelset + sim.run.flat_side.index();
+    if sim.run.flat_wheelset >= sim.vehicle.wheelsets() {
+        return Err(DynamicsError::Invalid {
+            parameter: "run.flat_wheelset".into(),
+            value: sim.run.flat_wheelset as f64,
+            allowed: format!("0 … {} for this vehicle", sim.vehicle.wheelsets() - 1),
+        });
+    }
+    let excitation = Excitation::new(flat, sim.vehicle.wheel_radius);
+    let half = excitation.as_ref().map_or(0.0, |e| e.half_length);
+    let placement = place(sim, &vehicle, flat_wheel, half, speed)?;
+    let hertz_g = sim.contact.hertz.value(sim.vehicle.wheel_radius);
+    let dip_angle = excitation.as_ref().map_or(0.0, |e| e.dip_angle);
+    let has_flat = excitation.is_some();
+    let flat_on_wheel = excitation.map(|excitation| FlatOnWheel {
+        wheel: flat_wheel,
+        excitation,
+        s0: placement.s0,
+    });
+    let mut model = Model::new(vehicle, &sim.track, speed, placement.lead_x0, hertz_g, flat_on_wheel);
+    model.wheel_radius = sim.vehicle.wheel_radius;
+    let static_load = sim.vehicle.static_wheel_load();
+    let estimate = stability::estimate(
+        &model,
+        sim.solver.stability_force_factor * static_load,
+        sim.solver.psi,
+        sim.solver.phi,
+    );
+    if sim.solver.dt > estimate.dt_limit {
+        return Err(DynamicsError::Unstable {
+            dt: sim.solver.dt,
+            limit: estimate.dt_limit,
+            stiffest: estimate.stiffest,
+        });
+    }
+    let column = sim.track.support_static_stiffness();
+    let eq = equilibrium(&model, column)?;
+    let dt = sim.solver.dt;
+    let steps = (placement.t_end / dt).ceil() as usize;
+    let every = sim.run.record_every.max(1);
+    let mut h = Histories::with_capacity(&model, steps / every + 2);
+    let mut z = Zhai::new(sim.solver.psi, sim.solver.phi, dt, eq.x, eq.v);
+    let divergence_force = 1e3 * static_load;
+    for step in 0..steps {
+        z.step(&mut model);
+        // The forces and outputs of the model belong to the state the step started from.
+        if step % every == 0 {
+            h.record(&model, &z, z.t - dt);
+        }
+        let p = model.wheel_force[flat_wheel];
+        if !p.is_finite() || p > divergence_force || z.x.iter().take(model.layout.vehicle).any(|v| !v.is_finite()) {
+            return Err(DynamicsError::Diverged {
+                time: z.t,
+                what: if p.is_finite() {
+                    format!("wheel–rail force {:.3e} N", p)
+                } else {
+                    "not a number".into()
+                },
+            });
+        }
+        if step % 256 == 0 {
+            if control.is_cancelled() {
+                return Err(DynamicsError::Cancelled);
+            }
+            control.set_progress(step as f64 / steps as f64);
+        }
+    }
+    control.set_progress(1.0);
+    let simulated = steps as f64 * dt;
+    let flat_static = eq.wheel_loads[flat_wheel];
+    let summary = summarise(
+        sim,
+        &model,
+        &h,
+        flat_wheel,
+        SummaryInputs {
+            static_load: flat_static,
+            flexibility: eq.track_flexibility[flat_wheel],
+            has_flat,
+            dip_angle,
+            speed,
+            dt_limit: estimate.dt_limit,
+            steps,
+            simulated,
+            wall: started.elapsed().as_secs_f64(),
+        },
+    );
+    Ok(RunOutput { summary, histories: h })
+}
+
+struct SummaryInputs {
+    static_load: f64,
+    flexibility: f64,
+    has_flat: bool,
+    dip_angle: f64,
+    speed: f64,
+    dt_limit: f64,
+    steps: usize,
+    simulated: f64,
+    wall: f64,
+}
+
+fn summarise(sim: &Simulation, model: &Model, h: &Histories, wheel: usize, s: SummaryInputs) -> RunSummary {
+    let force = &h.wheel_force[wheel];
+    let sample_dt = sim.solver.dt * sim.run.record_every.max(1) as f64;
+    let (mut p1, mut p1_time, mut min_force) = (f64::MIN, 0.0, f64::MAX);
+    for (&f, &t) in force.iter().zip(&h.time) {
+        if f > p1 {
+            (p1, p1_time) = (f, t);
+        }
+        min_force = min_force.min(f);
+    }
+    let contact_loss = force.iter().filter(|&&f| f <= 0.0).count() as f64 * sample_dt;
+    let low = crate::numerics::lowpass_zero_phase(force, sample_dt, sim.run.p2_cutoff_hz);
+    let p2 = low.iter().copied().fold(f64::MIN, f64::max);
+    let p2_jenkins = s.has_flat.then(|| {
+        let x = model.wheel_x(wheel, p1_time);
+        let mu = sim.vehicle.wheelset_mass / 2.0;
+        let (kt, mt, ct) = equivalent_track(&sim.track, x, s.flexibility, mu);
+        jenkins_p2(s.static_load, s.dip_angle, s.speed, mu, kt, mt, ct)
+    });
+    RunSummary {
+        p1,
+        p1_time,
+        min_force,
+        contact_loss,
+        static_load: s.static_load,
+        p2,
+        p2_jenkins,
+        dip_angle: s.dip_angle,
+        dofs: model.layout.total,
+        steps: s.steps,
+        dt: sim.solver.dt,
+        dt_limit: s.dt_limit,
+        simulated: s.simulated,
+        wall: s.wall,
+    }
+}
+
+/// Jenkins' P2 force (Jenkins et al., "The effect of track and vehicle parameters on wheel/rail vertical
+/// dynamic forces", Railway Engineering Journal 3, 1974): P2 = P0 + 2α·v·sqrt(Mu/(Mu + Mt))·
+/// [1 − Ct·π/(4·sqrt(Kt·(Mu + Mt)))]·sqrt(Kt·Mu), with 2α the total dip angle, Mu the unsprung mass per
+/// wheel and Kt, Mt, Ct the equivalent track stiffness, mass and damping.
+pub fn jenkins_p2(p0: f64, dip_angle: f64, speed: f64, mu: f64, kt: f64, mt: f64, ct: f64) -> f64 {
+    let sum = mu + mt;
+    p0 + dip_angle
+        * speed
+        * (mu / sum).sqrt()
+        * (1.0 - ct * std::f64::consts::PI / (4.0 * (kt * sum).sqrt()))
+        * (kt * mu).sqrt()
+}
+
+impl Histories {
+    fn with_capacity(model: &Model, n: usize) -> Self {
+        let v = &model.vehicle;
+        let series = |count: usize| vec![Vec::with_capacity(n); count];
+        Self {
+            time: Vec::with_capacity(n),
+            wheel_force: series(v.wheels.len()),
+            wheelset_displacement: series(v.wheelset_bodies.len()),
+            wheelset_acceleration: series(v.wheelset_bodies.len()),
+            bogie_displacement: series(v.bogie_bodies.len()),
+            bogie_acceleration: series(v.bogie_bodies.len()),
+            car_body_displacement: Vec::with_capacity(if v.car_body.is_some() { n } else { 0 }),
+            car_body_acceleration: Vec::with_capacity(if v.car_body.is_some() { n } else { 0 }),
+            rail_displacement: Vec::with_capacity(n),
+            pad_force: Vec::with_capacity(n),
+            flat_wheel_x: Vec::with_capacity(n),
+            flat_input: Vec::with_capacity(n),
+            flat_angle: Vec::with_capacity(n),
+        }
+    }
+
+    /// Records the outputs of the last force evaluation, at time `t` (the step's start).
+    fn record(&mut self, model: &Model, z: &Zhai, t: f64) {
+        let v = &model.vehicle;
+        self.time.push(t);
+        for (w, f) in self.wheel_force.iter_mut().enumerate() {
+            f.push(model.wheel_force[w]);
+        }
+        // The step has moved X ahead; the recorded forces and A(n) belong to the state it started from.
+        let (x_start, _) = z.start_state();
+        let back = |dof: usize| x_start[dof];
+        for (i, &b) in v.wheelset_bodies.iter().enumerate() {
+            let dof = v.bounce_dof(b);
+            self.wheelset_displacement[i].push(back(dof));
+            self.wheelset_acceleration[i].push(z.a[dof]);
+        }
+        for (i, &b) in v.bogie_bodies.iter().enumerate() {
+            let dof = v.bounce_dof(b);
+            self.bogie_displacement[i].push(back(dof));
+            self.bogie_acceleration[i].push(z.a[dof]);
+        }
+        if let Some(c) = v.car_body {
+            let dof = v.bounce_dof(c);
+            self.car_body_displacement.push(back(dof));
+            self.car_body_acceleration.push(z.a[dof]);
+        }
+        let fw = model.flat.as_ref().map_or(1, |f| f.wheel);
+        self.rail_displacement.push(model.wheel_rail_displacement[fw]);
+        self.pad_force.push(model.pad_force);
+        self.flat_wheel_x.push(model.wheel_x(fw, t));
+        self.flat_input.push(model.flat_input);
+        let s = model.flat.as_ref().map_or(0.0, |f| f.s0 + model.speed * t);
+        self.flat_angle.push(s / model.wheel_radius);
+    }
+}

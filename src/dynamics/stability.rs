@@ -1,0 +1,156 @@
+//! The stability limit of a run, estimated before it starts. With a diagonal mass M and the stiffness
+//! K linearised (the Hertz springs at a bound on the force), the explicit method is stable while
+//! ω_max·Δt ≤ Ω_lim (2 for ψ = φ = 1/2). ω_max² is bounded from above by Weyl's inequality:
+//! λ_max(M^−½KM^−½) ≤ λ_max(rail modal blocks) + λ_max(everything else); the first is exact (the 2×2
+//! Timoshenko blocks), the second bounded by Gershgorin's theorem on the Gram matrix of the elements
+//! (pads, support layers, contacts, suspension springs). Maxwell dampers are advanced exactly and do not
+//! limit the step.
+
+use super::hertz;
+use super::integrator::stability_limit;
+use super::model::Model;
+use super::vehicle::Element;
+
+#[derive(Debug, Clone)]
+pub struct StabilityEstimate {
+    /// Upper bound of the highest natural frequency, rad/s.
+    pub omega_max: f64,
+    /// Largest stable time step, s.
+    pub dt_limit: f64,
+    /// The stiffest part of the model, for messages.
+    pub stiffest: String,
+}
+
+/// One element: stiffness, an optional rail point (rail, mode values), and sparse mass-normalised
+/// coefficients on other DOFs.
+struct Piece {
+    k: f64,
+    rail: Option<(usize, usize)>,
+    sparse: Vec<(usize, f64)>,
+}
+
+pub fn estimate(model: &Model, force_bound: f64, psi: f64, phi: f64) -> StabilityEstimate {
+    let n = model.rail.modes();
+    let (mut rail_max, mut rail_mode) = (0.0f64, 0);
+    for k in 0..n {
+        let w2 = model.rail.block_frequencies_sq(k).1;
+        if w2 > rail_max {
+            (rail_max, rail_mode) = (w2, k);
+        }
+    }
+    let sqrt_inv_m = |dof: usize| model.inv_mass[dof].sqrt();
+    // Rail points: the supports, then the wheels (at their start positions); mode values / sqrt(m_q).
+    let scale = 1.0 / model.rail.deflection_mass.sqrt();
+    let mut points: Vec<Vec<f64>> = model
+        .support_shapes
+        .chunks_exact(n)
+        .map(|r| r.iter().map(|s| s * scale).collect())
+        .collect();
+    let supports = points.len();
+    for w in 0..model.vehicle.wheels.len() {
+        let mut s = vec![0.0; n];
+        model.rail.shapes_into(model.wheel_x(w, 0.0), &mut s);
+        points.push(s.iter().map(|v| v * scale).collect());
+    }
+    let nl = model.layout.layers;
+    let mut pieces = Vec::new();
+    for r in 0..2 {
+        for i in 0..supports {
+            let base = model.layout.supports[r] + i * nl;
+            let mut sparse = Vec::new();
+            if nl > 0 {
+                sparse.push((base, -sqrt_inv_m(base)));
+            }
+            pieces.push(Piece {
+                k: model.pad.stiffness,
+                rail: Some((r, i)),
+                sparse,
+            });
+            for (l, &(_, k, _)) in model.layers.iter().enumerate() {
+                let mut sparse = vec![(base + l, sqrt_inv_m(base + l))];
+                if l + 1 < nl {
+                    sparse.push((base + l + 1, -sqrt_inv_m(base + l + 1)));
+                }
+                pieces.push(Piece { k, rail: None, sparse });
+            }
+        }
+    }
+    let kh = hertz::tangent_stiffness(force_bound, model.hertz_g);
+    for (w, wheel) in model.vehicle.wheels.iter().enumerate() {
+        let sparse = wheel
+            .point
+            .terms
+            .iter()
+            .filter(|t| t.1 != 0.0)
+            .map(|&(i, c)| (i, c * sqrt_inv_m(i)))
+            .collect();
+        pieces.push(Piece {
+            k: kh,
+            rail: Some((wheel.side.index(), supports + w)),
+            sparse,
+        });
+    }
+    for c in &model.vehicle.connections {
+        if let Element::Kelvin { stiffness, .. } = c.element {
+            let upper = c.upper.terms.iter().map(|&(i, v)| (i, v * sqrt_inv_m(i)));
+            let lower = c.lower.terms.iter().map(|&(i, v)| (i, -v * sqrt_inv_m(i)));
+            let sparse = upper.chain(lower).filter(|t| t.1 != 0.0).collect();
+            pieces.push(Piece {
+                k: stiffness,
+                rail: None,
+                sparse,
+            });
+        }
+    }
+    // Gram matrix rows |G_ef| = sqrt(k_e k_f)·|w_e·w_f|, bounded by the sum of the parts' magnitudes.
+    let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>().abs();
+    let mut point_dots = vec![0.0; points.len() * points.len()];
+    for a in 0..points.len() {
+        for b in a..points.len() {
+            let d = dot(&points[a], &points[b]);
+            point_dots[a * points.len() + b] = d;
+            point_dots[b * points.len() + a] = d;
+        }
+    }
+    let mut by_dof: std::collections::HashMap<usize, Vec<(usize, f64)>> = Default::default();
+    for (e, p) in pieces.iter().enumerate() {
+        for &(i, c) in &p.sparse {
+            by_dof.entry(i).or_default().push((e, c.abs()));
+        }
+    }
+    let mut rows = vec![0.0; pieces.len()];
+    let on_rail: Vec<usize> = (0..pieces.len()).filter(|&e| pieces[e].rail.is_some()).collect();
+    for &e in &on_rail {
+        let (re, pe) = pieces[e].rail.unwrap();
+        for &f in &on_rail {
+            let (rf, pf) = pieces[f].rail.unwrap();
+            if re == rf {
+                rows[e] += (pieces[e].k * pieces[f].k).sqrt() * point_dots[pe * points.len() + pf];
+            }
+        }
+    }
+    for list in by_dof.values() {
+        for &(e, ce) in list {
+            for &(f, cf) in list {
+                rows[e] += (pieces[e].k * pieces[f].k).sqrt() * ce * cf;
+            }
+        }
+    }
+    let rest = rows.iter().copied().fold(0.0, f64::max);
+    let omega_max = (rail_max + rest).sqrt();
+    let stiffest = if rail_max >= rest {
+        format!(
+            "rail mode {} of {}, {:.0} Hz: fewer modes or a longer rail allow a longer step",
+            rail_mode + 1,
+            n,
+            rail_max.sqrt() / (2.0 * std::f64::consts::PI)
+        )
+    } else {
+        "the pads, support layers and contact springs".to_string()
+    };
+    StabilityEstimate {
+        omega_max,
+        dt_limit: stability_limit(psi, phi) / omega_max,
+        stiffest,
+    }
+}
