@@ -34,6 +34,22 @@ pub fn force(delta: f64, g: f64) -> f64 {
     }
 }
 
+/// Contact force when the Hertz contact is in series with a linear flexibility `c` (m/N): the P that
+/// solves G·P^(2/3) + c·P = δ. Newton's method on t = P^(1/3) from the Hertz-only root, which lies above the
+/// answer; f(t) = G·t² + c·t³ − δ is increasing and convex, so the iterates fall monotonically to it.
+#[inline]
+pub fn force_in_series(delta: f64, g: f64, c: f64) -> f64 {
+    if delta <= 0.0 {
+        return 0.0;
+    }
+    let mut t = (delta / g).sqrt();
+    for _ in 0..6 {
+        let f = g * t * t + c * t * t * t - delta;
+        t -= f / (2.0 * g * t + 3.0 * c * t * t);
+    }
+    t * t * t
+}
+
 /// Compression under the force `p` (N), m: the inverse of [`force`] for p ≥ 0.
 pub fn compression(p: f64, g: f64) -> f64 {
     g * p.max(0.0).powf(2.0 / 3.0)
@@ -61,6 +77,17 @@ mod tests {
         }
         assert_eq!(force(-1e-6, g), 0.0);
         assert_eq!(force(0.0, g), 0.0);
+    }
+
+    #[test]
+    fn series_flexibility_splits_the_compression() {
+        let g = zhai_conical(0.46);
+        assert_eq!(force_in_series(90e-6, g, 0.0).to_bits(), force(90e-6, g).to_bits());
+        for (p, c) in [(5e3, 1e-10), (7e4, 8e-11), (4e5, 3e-10)] {
+            let delta = compression(p, g) + c * p;
+            assert!((force_in_series(delta, g, c) / p - 1.0).abs() < 1e-12, "{p} {c}");
+        }
+        assert_eq!(force_in_series(-1e-6, g, 1e-10), 0.0);
     }
 
     #[test]

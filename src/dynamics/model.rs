@@ -46,6 +46,8 @@ pub struct Model {
     /// Leading wheel's position at t = 0, m.
     pub lead_x0: f64,
     pub hertz_g: f64,
+    /// Static flexibility of the rail modes left out, in series with each contact, m/N.
+    pub residual_flexibility: f64,
     /// Nominal wheel radius, m (for the wheel's rotation angle).
     pub wheel_radius: f64,
     pub flat: Option<FlatOnWheel>,
@@ -74,6 +76,7 @@ impl Model {
         flat: Option<FlatOnWheel>,
     ) -> Self {
         let rail = RailModes::new(track);
+        let residual_flexibility = rail.residual_flexibility();
         let n = rail.modes();
         let support_x = support_positions(track);
         let count = support_x.len();
@@ -154,6 +157,7 @@ impl Model {
             lead_x0,
             hertz_g,
             wheel_radius: 0.46,
+            residual_flexibility,
             flat,
             watched_support,
             mode_terms,
@@ -192,14 +196,28 @@ pub fn support_positions(track: &TrackParams) -> Vec<f64> {
     (0..count).map(|i| first + i as f64 * track.support_spacing).collect()
 }
 
+/// Two dot products of `row` with `q` and `qd` in one pass. Four independent accumulators per sum let
+/// the compiler use SIMD lanes (a single accumulator fixes the order of the additions and cannot).
 #[inline]
 fn dot2(row: &[f64], q: &[f64], qd: &[f64]) -> (f64, f64) {
-    let (mut u, mut ud) = (0.0, 0.0);
-    for ((&s, &a), &b) in row.iter().zip(q).zip(qd) {
-        u += s * a;
-        ud += s * b;
+    let (mut u, mut ud) = ([0.0; 4], [0.0; 4]);
+    let chunks = row.len() / 4 * 4;
+    for ((r, a), b) in row[..chunks]
+        .chunks_exact(4)
+        .zip(q[..chunks].chunks_exact(4))
+        .zip(qd[..chunks].chunks_exact(4))
+    {
+        for l in 0..4 {
+            u[l] += r[l] * a[l];
+            ud[l] += r[l] * b[l];
+        }
     }
-    (u, ud)
+    let mut tail = ((u[0] + u[1]) + (u[2] + u[3]), (ud[0] + ud[1]) + (ud[2] + ud[3]));
+    for i in chunks..row.len() {
+        tail.0 += row[i] * q[i];
+        tail.1 += row[i] * qd[i];
+    }
+    tail
 }
 
 #[inline]
@@ -271,14 +289,14 @@ impl System for Model {
                     continue;
                 }
                 let shape = &self.wheel_shapes[w * n..(w + 1) * n];
-                let u: f64 = shape.iter().zip(q).map(|(s, q)| s * q).sum();
+                let (u, _) = dot2(shape, q, q);
                 let e = match &self.flat {
                     Some(f) if f.wheel == w => self.flat_input,
                     _ => 0.0,
                 };
-                let p = hertz::force(wheel.point.eval(x) - u - e, self.hertz_g);
+                let p = hertz::force_in_series(wheel.point.eval(x) - u - e, self.hertz_g, self.residual_flexibility);
                 self.wheel_force[w] = p;
-                self.wheel_rail_displacement[w] = u;
+                self.wheel_rail_displacement[w] = u + self.residual_flexibility * p;
                 wheel.point.apply(-p, a);
                 axpy(q_force, p, shape);
             }

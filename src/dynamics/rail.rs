@@ -89,6 +89,32 @@ impl RailModes {
         }
     }
 
+    /// Static flexibility of the modes left out, m/N: Σ_{k>n} sin²(λ_k x)/K_k averaged over x, i.e.
+    /// Σ_{k>n} 1/(2·K_k) with K_k the static modal stiffness. Added in series at each contact (the static
+    /// correction of a truncated modal model), it makes the local deflection under a wheel converge with
+    /// far fewer modes; the left-out modes' inertia is neglected (they lie far above the excitation).
+    pub fn residual_flexibility(&self) -> f64 {
+        let n = self.modes();
+        let last = 50 * n.max(20);
+        let half = self.length / 2.0;
+        let (ga, ei) = (self.shear_rigidity, self.bending_rigidity);
+        let k_of = |k: usize| {
+            let lam = k as f64 * std::f64::consts::PI / self.length;
+            match self.theory {
+                BeamTheory::Timoshenko => half * ga * ei * lam.powi(4) / (ei * lam * lam + ga),
+                BeamTheory::EulerBernoulli => half * ei * lam.powi(4),
+            }
+        };
+        let sum: f64 = (n + 1..=last).map(|k| 0.5 / k_of(k)).sum();
+        // Tail beyond `last`: 1/(2K_k) ≈ L/(κGA·π²·k²) (shear-dominated) or L³/(EI·π⁴·k⁴).
+        let pi2 = std::f64::consts::PI.powi(2);
+        let tail = match self.theory {
+            BeamTheory::Timoshenko => self.length / (ga * pi2 * last as f64),
+            BeamTheory::EulerBernoulli => self.length.powi(3) / (ei * pi2 * pi2 * 3.0 * (last as f64).powi(3)),
+        };
+        sum + tail
+    }
+
     /// Static rotation amplitude of mode k for a deflection amplitude q: κGA·λ·q/(EI·λ² + κGA).
     pub fn static_rotation(&self, k: usize, q: f64) -> f64 {
         let lam = self.wavenumbers[k];
@@ -167,6 +193,32 @@ mod tests {
         let series =
             1.0 / (1.0 / e.static_stiffness(k) + 1.0 / (t.length / 2.0 * t.shear_rigidity * t.wavenumbers[k].powi(2)));
         assert!((t.static_stiffness(k) / series - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn residual_flexibility_accounts_for_the_modes_left_out() {
+        // The static deflection under a point load from n modes plus the residual must not depend on n.
+        let deflection = |modes: usize| {
+            let r = RailModes::new(&TrackParams {
+                modes,
+                ..TrackParams::default()
+            });
+            let x = 0.5 * r.length + 0.1;
+            let modal: f64 = (0..modes)
+                .map(|k| (r.wavenumbers[k] * x).sin().powi(2) / r.static_stiffness(k))
+                .sum();
+            modal + r.residual_flexibility()
+        };
+        let (coarse, fine) = (deflection(100), deflection(3000));
+        assert!((coarse / fine - 1.0).abs() < 0.01, "{coarse} against {fine}");
+        let truncated = RailModes::new(&TrackParams {
+            modes: 100,
+            ..TrackParams::default()
+        });
+        assert!(
+            truncated.residual_flexibility() > 0.05 * fine,
+            "the correction is not negligible"
+        );
     }
 
     #[test]

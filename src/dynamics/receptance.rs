@@ -89,7 +89,7 @@ pub fn receptance_at(track: &TrackParams, x: f64, frequencies: &[f64]) -> Vec<Co
                 .lu()
                 .solve(&s0)
                 .unwrap_or_else(|| DVector::from_element(n, Complex::new(f64::NAN, 0.0)));
-            s0.dot(&q)
+            s0.dot(&q) + rail.residual_flexibility()
         })
         .collect()
 }

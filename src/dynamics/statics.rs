@@ -66,9 +66,12 @@ pub fn equilibrium(model: &Model, column_stiffness: f64) -> Result<Equilibrium, 
         unit_slope.push(statics.solve(&slopes[w]));
     }
     let same_rail = |a: usize, b: usize| model.vehicle.wheels[a].side == model.vehicle.wheels[b].side;
+    // The left-out modes' static flexibility acts locally, under each wheel on its own.
+    let residual = model.residual_flexibility;
     let compliance = DMatrix::from_fn(nw, nw, |a, b| {
         if same_rail(a, b) {
-            DVector::from_column_slice(&shapes[a]).dot(&unit[b])
+            let local = if a == b { residual } else { 0.0 };
+            DVector::from_column_slice(&shapes[a]).dot(&unit[b]) + local
         } else {
             0.0
         }

@@ -1,0 +1,93 @@
+//! Speed of the vehicle–track dynamics: one integration step of the default model (CRH3C on slab track,
+//! 40 m rails with 200 modes each, dt = 2e-5 s; target ≤ 20 µs a step = 1 s of wall time per simulated
+//! second), a whole default P1 run at 200 km/h (static start to the decay of the impact), and how the step
+//! cost grows with the mode count and the rail length.
+
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use std::hint::black_box;
+use std::sync::Arc;
+use wheelflat::dynamics::integrator::Zhai;
+use wheelflat::dynamics::model::Model;
+use wheelflat::dynamics::statics::equilibrium;
+use wheelflat::dynamics::vehicle::Vehicle;
+use wheelflat::dynamics::*;
+use wheelflat::geometry::{FlatParams, FlatSurface};
+
+fn model_for(track: &TrackParams) -> (Model, Zhai) {
+    let sim = Simulation::default();
+    let mut model = Model::new(
+        Vehicle::new(&sim.vehicle),
+        track,
+        200.0 / 3.6,
+        0.5 * track.length,
+        sim.contact.hertz.value(sim.vehicle.wheel_radius),
+        None,
+    );
+    model.wheel_radius = sim.vehicle.wheel_radius;
+    let eq = equilibrium(&model, track.support_static_stiffness()).unwrap();
+    let z = Zhai::new(0.5, 0.5, 2e-5, eq.x, eq.v);
+    (model, z)
+}
+
+fn dynamics_benches(c: &mut Criterion) {
+    let mut group = c.benchmark_group("dynamics");
+    let track = TrackParams::default();
+    let (mut model, mut z) = model_for(&track);
+    println!("default model: {} DOFs", model.layout.total);
+    group.bench_function("step_default", |b| {
+        b.iter(|| {
+            z.step(&mut model);
+            black_box(model.wheel_force[0])
+        })
+    });
+    let flat = FlatInput {
+        source: FlatSource::Geometry(Arc::new(FlatSurface::new(&FlatParams::default()).unwrap())),
+        mode: InputMode::RadiusDeviation,
+        lateral_offset: 0.0,
+    };
+    let sim = Simulation::default();
+    group.sample_size(20);
+    group.bench_function("p1_run_200kmh", |b| {
+        b.iter(|| {
+            black_box(
+                simulate(&sim, &flat, 200.0 / 3.6, &Control::default())
+                    .unwrap()
+                    .summary
+                    .p1,
+            )
+        })
+    });
+    group.sample_size(50);
+    for modes in [100, 200, 400] {
+        let track = TrackParams {
+            modes,
+            ..TrackParams::default()
+        };
+        let (mut model, mut z) = model_for(&track);
+        group.bench_with_input(BenchmarkId::new("step_modes", modes), &modes, |b, _| {
+            b.iter(|| {
+                z.step(&mut model);
+                black_box(model.wheel_force[0])
+            })
+        });
+    }
+    for length in [30.0, 40.0, 60.0] {
+        let modes = (200.0 * length / 40.0) as usize;
+        let track = TrackParams {
+            length,
+            modes,
+            ..TrackParams::default()
+        };
+        let (mut model, mut z) = model_for(&track);
+        group.bench_with_input(BenchmarkId::new("step_length_m", length as usize), &length, |b, _| {
+            b.iter(|| {
+                z.step(&mut model);
+                black_box(model.wheel_force[0])
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, dynamics_benches);
+criterion_main!(benches);
