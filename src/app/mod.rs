@@ -53,7 +53,7 @@ impl WheelflatApp {
     pub fn with_preset(cc: &eframe::CreationContext<'_>, preset: Option<crate::io::preset::Preset>) -> Self {
         let mut session = Session::restore(cc.storage);
         if let Some(preset) = preset {
-            if session.set_params(preset.params()) {
+            if presets::apply(&mut session, &preset) {
                 session.inform(Level::Info, format!("preset '{}'", preset.name));
             }
             session.history = history::History::new(session.params);
@@ -101,7 +101,7 @@ impl WheelflatApp {
             match outcome {
                 Outcome::Wrote(path) => s.inform(Level::Info, format!("wrote {}", path.display())),
                 Outcome::PresetLoaded(preset, path) => {
-                    if s.set_params(preset.params()) {
+                    if presets::apply(s, &preset) {
                         let text = format!("loaded preset '{}' from {}", preset.name, path.display());
                         s.inform(Level::Info, text);
                     }

@@ -27,7 +27,7 @@ impl PresetsPanel {
     pub fn menu(&mut self, ui: &mut egui::Ui, session: &mut Session) {
         for p in &self.builtin {
             if ui.button(&p.name).on_hover_text(&p.description).clicked() {
-                if session.set_params(p.params()) {
+                if apply(session, p) {
                     session.inform(Level::Info, format!("preset '{}'", p.name));
                 }
                 ui.close();
@@ -87,6 +87,13 @@ impl PresetsPanel {
     }
 }
 
+/// Takes the flat and the dynamics of `preset`; true when the flat was taken as it was (see
+/// [`Session::set_params`]).
+pub fn apply(session: &mut Session, preset: &Preset) -> bool {
+    session.simulation = preset.simulation();
+    session.set_params(preset.params())
+}
+
 pub fn pick(path: Option<PathBuf>, purpose: PathPurpose) -> Outcome {
     path.map_or(Outcome::Cancelled, |path| Outcome::Picked { purpose, path })
 }
@@ -102,9 +109,55 @@ pub fn save(session: &mut Session, path: PathBuf) {
     let name = path
         .file_stem()
         .map_or("preset".to_string(), |s| s.to_string_lossy().into_owned());
-    let preset = Preset::new(&name, "saved from the wheelflat explorer", &session.params);
+    let preset =
+        Preset::new(&name, "saved from the wheelflat explorer", &session.params).with_simulation(&session.simulation);
     session.jobs.spawn("save preset", move || match preset.save(&path) {
         Ok(()) => Outcome::Wrote(path),
         Err(e) => Outcome::Failed(e.to_string()),
     });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::app::jobs::Outcome;
+    use crate::dynamics::params::TrackParams;
+
+    fn finish(session: &mut Session) -> Outcome {
+        let start = std::time::Instant::now();
+        loop {
+            if let Some(outcome) = session.jobs.poll().pop() {
+                return outcome;
+            }
+            assert!(start.elapsed().as_secs() < 30, "the job did not finish");
+            std::thread::sleep(std::time::Duration::from_millis(5));
+        }
+    }
+
+    #[test]
+    fn a_loaded_preset_saves_with_its_dynamics() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("run.json");
+        let mut sim = crate::dynamics::Simulation {
+            track: TrackParams::ballasted(),
+            ..Default::default()
+        };
+        sim.solver.dt = 1.25e-5;
+        sim.run.flat_wheelset = 2;
+        let original = preset::builtin()[3].clone().with_simulation(&sim);
+        let mut session = Session::new(None);
+        assert!(apply(&mut session, &original));
+        save(&mut session, path.clone());
+        assert!(matches!(finish(&mut session), Outcome::Wrote(_)));
+        let saved = Preset::load(&path).unwrap();
+        assert_eq!(saved.simulation(), sim);
+        assert_eq!(saved.params(), original.params());
+        // And back: loading what was saved gives the same session.
+        let mut again = Session::new(None);
+        load(&mut again, path);
+        let Outcome::PresetLoaded(loaded, _) = finish(&mut again) else {
+            panic!("the saved preset loads")
+        };
+        assert_eq!(loaded, saved);
+    }
 }

@@ -131,6 +131,8 @@ pub struct Notice {
 
 pub struct Session {
     pub params: FlatParams,
+    /// Vehicle, track, contact, solver and run of the dynamics, from the last preset loaded.
+    pub simulation: crate::dynamics::Simulation,
     pub settings: Settings,
     pub model: FlatModel,
     pub history: History,
@@ -178,6 +180,7 @@ impl Session {
         let model = FlatModel::new(&params, settings.exaggeration).expect("validated parameters build a model");
         Self {
             params,
+            simulation: Default::default(),
             settings,
             model,
             history: History::new(params),

@@ -15,6 +15,7 @@
 //!   it grows as the wheel rolls, so the flat's leading side (s < 0) meets the rail first.
 
 pub mod params;
+pub mod validate;
 
 pub use params::Simulation;
 pub use params::{

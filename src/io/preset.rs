@@ -1,8 +1,11 @@
 //! Parameter presets: a versioned JSON file holding the six flat parameters in the units users read
-//! (mm for lengths). Loading validates everything, including the feasible domain, and never returns a
-//! half-valid preset.
+//! (mm for lengths) and, from version 2, the vehicle, track, contact, solver and run of the dynamics
+//! (the structs of [`crate::dynamics::params`], SI units unless a field's name says otherwise). Loading
+//! validates everything, including the feasible domain, and never returns a half-valid preset.
 
 use super::atomic::{WriteError, write_atomic};
+use crate::dynamics::params::{ContactParams, RunParams, Simulation, SolverParams, TrackParams, VehicleParams};
+use crate::dynamics::validate::{self, Invalid};
 use crate::geometry::{FlatParams, FlatSurface, ParamError};
 use crate::units::{m_to_mm, mm_to_m};
 use serde::{Deserialize, Serialize};
@@ -11,11 +14,15 @@ use std::path::{Path, PathBuf};
 /// The `format` field every preset carries.
 pub const PRESET_FORMAT: &str = "wheelflat-preset";
 /// The newest preset version this build reads and the one it writes.
-pub const PRESET_VERSION: u32 = 1;
+pub const PRESET_VERSION: u32 = 2;
+/// The first version with the dynamics objects.
+const DYNAMICS_VERSION: u32 = 2;
 /// Presets larger than this are not presets.
 const MAX_PRESET_BYTES: u64 = 1 << 20;
+/// The shipped preset that `simulate` and `receptance` use without `--preset`.
+pub const DEFAULT_DYNAMICS_PRESET: &str = "presets/crh3c-slab.json";
 
-/// One preset as stored.
+/// One preset as stored. A dynamics object left out means the library's default for it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Preset {
@@ -30,6 +37,16 @@ pub struct Preset {
     pub gamma: f64,
     pub wheel_radius_mm: f64,
     pub rail_radius_mm: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vehicle: Option<VehicleParams>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub track: Option<TrackParams>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub contact: Option<ContactParams>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub solver: Option<SolverParams>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub run: Option<RunParams>,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -51,6 +68,14 @@ pub enum PresetError {
     NewerVersion { path: PathBuf, found: u32 },
     #[error("preset {}: {source}", .path.display())]
     Invalid { path: PathBuf, source: ParamError },
+    #[error("preset {}: {source}", .path.display())]
+    Dynamics { path: PathBuf, source: Invalid },
+    #[error("preset {} has version {version}, which has no '{object}' object; set \"version\": {DYNAMICS_VERSION}", .path.display())]
+    ObjectTooNew {
+        path: PathBuf,
+        version: u32,
+        object: &'static str,
+    },
     #[error(transparent)]
     Write(#[from] WriteError),
 }
@@ -69,7 +94,49 @@ impl Preset {
             gamma: params.gamma,
             wheel_radius_mm: m_to_mm(params.wheel_radius),
             rail_radius_mm: m_to_mm(params.rail_radius),
+            vehicle: None,
+            track: None,
+            contact: None,
+            solver: None,
+            run: None,
         }
+    }
+
+    /// This preset with every dynamics object written out from `sim`.
+    pub fn with_simulation(self, sim: &Simulation) -> Self {
+        let sim = sim.clone();
+        Self {
+            vehicle: Some(sim.vehicle),
+            track: Some(sim.track),
+            contact: Some(sim.contact),
+            solver: Some(sim.solver),
+            run: Some(sim.run),
+            ..self
+        }
+    }
+
+    /// The run description: the preset's dynamics objects, the library default for those left out.
+    pub fn simulation(&self) -> Simulation {
+        Simulation {
+            vehicle: self.vehicle.clone().unwrap_or_default(),
+            track: self.track.clone().unwrap_or_default(),
+            contact: self.contact.unwrap_or_default(),
+            solver: self.solver.unwrap_or_default(),
+            run: self.run.unwrap_or_default(),
+        }
+    }
+
+    /// Names of the dynamics objects the preset gives.
+    fn dynamics_objects(&self) -> impl Iterator<Item = &'static str> + '_ {
+        [
+            ("vehicle", self.vehicle.is_some()),
+            ("track", self.track.is_some()),
+            ("contact", self.contact.is_some()),
+            ("solver", self.solver.is_some()),
+            ("run", self.run.is_some()),
+        ]
+        .into_iter()
+        .filter_map(|(name, given)| given.then_some(name))
     }
 
     /// The parameters in SI units (not yet validated).
@@ -103,7 +170,20 @@ impl Preset {
             _ => {}
         }
         let preset: Preset = serde_json::from_str(text).map_err(|e| syntax(&path, &e))?;
-        FlatSurface::new(&preset.params()).map_err(|source| PresetError::Invalid { path, source })?;
+        if preset.version < DYNAMICS_VERSION
+            && let Some(object) = preset.dynamics_objects().next()
+        {
+            return Err(PresetError::ObjectTooNew {
+                path,
+                version: preset.version,
+                object,
+            });
+        }
+        FlatSurface::new(&preset.params()).map_err(|source| PresetError::Invalid {
+            path: path.clone(),
+            source,
+        })?;
+        validate::simulation(&preset.simulation()).map_err(|source| PresetError::Dynamics { path, source })?;
         Ok(preset)
     }
 
@@ -152,13 +232,23 @@ fn syntax(path: &Path, e: &serde_json::Error) -> PresetError {
 
 /// The presets shipped in `presets/`, built into the binary so the preset menu works from anywhere.
 pub fn builtin() -> Vec<Preset> {
-    BUILTIN
-        .iter()
-        .map(|(file, text)| Preset::parse(text, Path::new(file)).expect("shipped presets are valid"))
-        .collect()
+    BUILTIN.iter().map(|(file, text)| parse_shipped(file, text)).collect()
 }
 
-const BUILTIN: [(&str, &str); 6] = [
+/// The shipped preset `simulate` and `receptance` start from: the paper's CRH3C on slab track.
+pub fn default_dynamics() -> Preset {
+    let (file, text) = BUILTIN
+        .iter()
+        .find(|(file, _)| *file == DEFAULT_DYNAMICS_PRESET)
+        .expect("the default dynamics preset is shipped");
+    parse_shipped(file, text)
+}
+
+fn parse_shipped(file: &str, text: &str) -> Preset {
+    Preset::parse(text, Path::new(file)).expect("shipped presets are valid")
+}
+
+const BUILTIN: [(&str, &str); 9] = [
     ("presets/new-0.2mm.json", include_str!("../../presets/new-0.2mm.json")),
     ("presets/new-0.4mm.json", include_str!("../../presets/new-0.4mm.json")),
     ("presets/new-0.6mm.json", include_str!("../../presets/new-0.6mm.json")),
@@ -174,11 +264,21 @@ const BUILTIN: [(&str, &str); 6] = [
         "presets/haversine-equivalent-0.6mm.json",
         include_str!("../../presets/haversine-equivalent-0.6mm.json"),
     ),
+    (DEFAULT_DYNAMICS_PRESET, include_str!("../../presets/crh3c-slab.json")),
+    (
+        "presets/crh3c-ballasted.json",
+        include_str!("../../presets/crh3c-ballasted.json"),
+    ),
+    (
+        "presets/single-wheelset.json",
+        include_str!("../../presets/single-wheelset.json"),
+    ),
 ];
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::dynamics::params::VehicleKind;
 
     #[test]
     fn builtin_presets_are_valid_and_named() {
@@ -211,7 +311,7 @@ mod tests {
         let err = |text: &str| Preset::parse(text, p).unwrap_err().to_string();
         assert!(err("{ \"format\": ").contains("x.json, line 1"), "{}", err("{"));
         assert!(err("[1, 2]").contains("not a wheelflat preset"));
-        let newer = ok.replace("\"version\":1", "\"version\":7");
+        let newer = ok.replace("\"version\":2", "\"version\":7");
         assert!(err(&newer).contains("version 7, newer"), "{}", err(&newer));
         let infeasible = ok
             .replace("\"beta\":1.0", "\"beta\":2.0")
@@ -235,5 +335,162 @@ mod tests {
         let big = dir.path().join("big.json");
         std::fs::write(&big, vec![b' '; (MAX_PRESET_BYTES + 1) as usize]).unwrap();
         assert!(matches!(Preset::load(&big), Err(PresetError::TooLarge { .. })));
+    }
+
+    /// What the library builds for each shipped dynamics preset.
+    fn shipped_dynamics() -> [(&'static str, Simulation); 3] {
+        let single = VehicleParams {
+            kind: VehicleKind::SingleWheelset,
+            ..VehicleParams::default()
+        };
+        [
+            (DEFAULT_DYNAMICS_PRESET, Simulation::default()),
+            (
+                "presets/crh3c-ballasted.json",
+                Simulation {
+                    track: TrackParams::ballasted(),
+                    ..Simulation::default()
+                },
+            ),
+            (
+                "presets/single-wheelset.json",
+                Simulation {
+                    vehicle: single,
+                    ..Simulation::default()
+                },
+            ),
+        ]
+    }
+
+    fn shipped_text(file: &str) -> &'static str {
+        BUILTIN.iter().find(|(f, _)| *f == file).expect("shipped").1
+    }
+
+    /// Every number as f64, so that `1517` and `1517.0` in a file compare equal.
+    fn normalised(value: serde_json::Value) -> serde_json::Value {
+        use serde_json::Value;
+        match value {
+            Value::Number(n) => serde_json::json!(n.as_f64()),
+            Value::Array(items) => Value::Array(items.into_iter().map(normalised).collect()),
+            Value::Object(map) => Value::Object(map.into_iter().map(|(k, v)| (k, normalised(v))).collect()),
+            other => other,
+        }
+    }
+
+    #[test]
+    fn shipped_dynamics_presets_are_the_library_defaults() {
+        let edge_worn = Preset::parse(shipped_text("presets/edge-worn-0.6mm.json"), Path::new("e")).unwrap();
+        for (file, expected) in shipped_dynamics() {
+            let text = shipped_text(file);
+            let preset = Preset::parse(text, Path::new(file)).unwrap();
+            assert_eq!(
+                preset.simulation(),
+                expected,
+                "{file} differs from the library's parameters"
+            );
+            assert_eq!(
+                preset.params(),
+                edge_worn.params(),
+                "{file} carries the edge-worn 0.6 mm flat"
+            );
+            assert_eq!(preset.version, PRESET_VERSION);
+            // Every object and field is written out: nothing in the file is left to a default.
+            let file_value = normalised(serde_json::from_str(text).unwrap());
+            let full = normalised(serde_json::to_value(preset.clone().with_simulation(&expected)).unwrap());
+            assert_eq!(file_value, full, "{file} leaves out a field");
+        }
+        assert_eq!(default_dynamics().simulation(), Simulation::default());
+    }
+
+    #[test]
+    fn version_one_files_still_load_with_default_dynamics() {
+        let text = shipped_text("presets/new-0.4mm.json");
+        assert!(text.contains("\"version\": 1"), "a version-1 file is shipped");
+        let preset = Preset::parse(text, Path::new("v1.json")).unwrap();
+        assert_eq!(preset.version, 1);
+        assert_eq!(preset.simulation(), Simulation::default());
+        assert!(preset.vehicle.is_none() && preset.run.is_none());
+        // Saved again, it is a version-2 preset with the same content.
+        let again = Preset::parse(
+            &serde_json::to_string(&Preset {
+                version: 2,
+                ..preset.clone()
+            })
+            .unwrap(),
+            Path::new("v2"),
+        )
+        .unwrap();
+        assert_eq!(again.simulation(), preset.simulation());
+    }
+
+    #[test]
+    fn dynamics_objects_round_trip() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("run.json");
+        let mut sim = Simulation {
+            track: TrackParams::ballasted(),
+            ..Simulation::default()
+        };
+        sim.solver.dt = 1e-5;
+        sim.run.flat_side = crate::dynamics::params::Side::Left;
+        let preset = Preset::new("run", "", &FlatParams::default()).with_simulation(&sim);
+        preset.save(&path).unwrap();
+        let loaded = Preset::load(&path).unwrap();
+        assert_eq!(loaded, preset);
+        assert_eq!(loaded.simulation(), sim);
+        // Objects left out stay out.
+        let partial = Preset {
+            solver: None,
+            track: None,
+            ..preset
+        };
+        partial.save(&path).unwrap();
+        let loaded = Preset::load(&path).unwrap();
+        assert_eq!(loaded, partial);
+        assert_eq!(loaded.simulation().track, TrackParams::default());
+    }
+
+    #[test]
+    fn bad_dynamics_say_what_and_where() {
+        let p = Path::new("d.json");
+        let full = Preset::new("n", "", &FlatParams::default()).with_simulation(&Simulation::default());
+        let ok = serde_json::to_string_pretty(&full).unwrap();
+        let err = |text: &str| Preset::parse(text, p).unwrap_err().to_string();
+        // Unknown fields are refused at every level, with the line they are on.
+        let line_of = |text: &str, needle: &str| text.lines().position(|l| l.contains(needle)).unwrap() + 1;
+        for (field, new) in [
+            ("\"wheelbase\"", "\"wheel_base\""),
+            ("\"youngs_modulus\"", "\"young\""),
+            ("\"damping\": 36300.0", "\"damping\": 36300.0, \"extra\": 1"),
+            ("\"dt\"", "\"step\""),
+            ("\"record_every\"", "\"record\""),
+        ] {
+            let text = ok.replacen(field, new, 1);
+            assert_ne!(text, ok, "{field} is in the preset");
+            let message = err(&text);
+            let line = line_of(&text, new);
+            assert!(
+                message.contains("unknown field") && message.contains(&format!("line {line},")),
+                "{field}: {message}"
+            );
+        }
+        let text = ok.replace(
+            "\"hertz\": {\n      \"kind\": \"conical\"",
+            "\"hertz\": {\n      \"kind\": \"round\"",
+        );
+        assert!(err(&text).contains("unknown variant `round`"), "{}", err(&text));
+        let text = ok.replace("\"wheelset_mass\": 1517.0", "\"wheelset_mass\": -1517.0");
+        assert_eq!(
+            err(&text),
+            "preset d.json: vehicle.wheelset_mass = -1517 is outside (0, ∞) kg"
+        );
+        let text = ok.replace("\"modes\": 200", "\"modes\": 0");
+        assert!(err(&text).contains("track.modes = 0 is outside 1 …"), "{}", err(&text));
+        // Version 1 has no dynamics objects.
+        let text = ok.replace("\"version\": 2", "\"version\": 1");
+        assert_eq!(
+            err(&text),
+            "preset d.json has version 1, which has no 'vehicle' object; set \"version\": 2"
+        );
     }
 }
