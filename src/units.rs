@@ -12,3 +12,28 @@ pub fn mm_to_m(mm: f64) -> f64 {
 pub fn m_to_mm(m: f64) -> f64 {
     m / M_PER_MM
 }
+
+/// Kilometres per hour to metres per second.
+pub const fn kmh_to_mps(kmh: f64) -> f64 {
+    kmh / 3.6
+}
+
+/// Metres per second to kilometres per hour.
+pub const fn mps_to_kmh(mps: f64) -> f64 {
+    mps * 3.6
+}
+
+/// Newtons to kilonewtons.
+pub fn n_to_kn(n: f64) -> f64 {
+    n * 1e-3
+}
+
+/// Seconds to milliseconds.
+pub fn s_to_ms(s: f64) -> f64 {
+    s * 1e3
+}
+
+/// Radians to milliradians.
+pub fn rad_to_mrad(rad: f64) -> f64 {
+    rad * 1e3
+}

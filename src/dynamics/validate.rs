@@ -19,7 +19,7 @@ pub struct Invalid {
 /// Most rail modes a run may ask for (each mode is a degree of freedom per rail, two with Timoshenko).
 pub const MAX_MODES: usize = 20_000;
 /// Highest running speed a run accepts, m/s (600 km/h: above any wheel–rail vehicle in service).
-pub const MAX_SPEED: f64 = 600.0 / 3.6;
+pub const MAX_SPEED: f64 = crate::units::kmh_to_mps(600.0);
 
 /// The whole run description.
 pub fn simulation(sim: &Simulation) -> Result<(), Invalid> {
@@ -167,6 +167,16 @@ pub fn speed(v: f64) -> Result<(), Invalid> {
         return Err(invalid("", "speed", v, format!("(0, {MAX_SPEED}] m/s")));
     }
     Ok(())
+}
+
+/// Most points of a receptance curve.
+pub const MAX_BAND_POINTS: usize = 100_000;
+
+/// A frequency band: 0 < from_hz < to_hz, 2 … [`MAX_BAND_POINTS`] points.
+pub fn band(from_hz: f64, to_hz: f64, points: usize) -> Result<(), Invalid> {
+    positive("", "from_hz", from_hz, "Hz")?;
+    above("", "to_hz", to_hz, from_hz, "Hz (from_hz)")?;
+    count("", "points", points, 2, MAX_BAND_POINTS)
 }
 
 fn invalid(prefix: &str, field: &str, value: f64, allowed: String) -> Invalid {
@@ -335,5 +345,11 @@ mod tests {
             "track.length = 1 is outside [1.3, ∞) m (two support spacings)"
         );
         assert!(speed(f64::NAN).is_err() && speed(0.0).is_err() && speed(50.0).is_ok());
+        assert_eq!(band(10.0, 2000.0, 2), Ok(()));
+        assert_eq!(
+            band(10.0, 5.0, 100).unwrap_err().to_string(),
+            "to_hz = 5 is outside (10, ∞) Hz (from_hz)"
+        );
+        assert!(band(f64::NAN, 5.0, 100).is_err() && band(1.0, 5.0, 1).is_err());
     }
 }

@@ -1,4 +1,5 @@
-//! Files: atomic writes, presets, figure exports (CSV, PNG, SVG) and mesh exports (STL, OBJ).
+//! Files: atomic writes, presets, figure exports (CSV, PNG, SVG), mesh exports (STL, OBJ), depth maps
+//! and run records.
 
 pub mod atomic;
 pub mod figure;
@@ -6,6 +7,7 @@ pub mod mesh_export;
 pub mod preset;
 pub mod roughness;
 pub mod surface_export;
+pub mod surface_import;
 
 pub use atomic::{WriteError, write_atomic};
 pub use mesh_export::{MeshFormat, export_mesh};
