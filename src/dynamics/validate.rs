@@ -2,27 +2,24 @@
 //! range the model can use. A failure names the field by its path in a preset (`track.pad.stiffness`),
 //! its value and the allowed range with its unit.
 
+use super::DynamicsError;
 use super::params::{
     ContactParams, HertzCoefficient, ImpactPosition, RailSection, RunParams, Simulation, SolverParams, SpringDamper,
-    TrackParams, VehicleKind, VehicleParams,
+    TrackParams, VehicleParams,
 };
 
-/// A parameter outside its allowed range.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{parameter} = {value} is outside {allowed}")]
-pub struct Invalid {
-    pub parameter: String,
-    pub value: f64,
-    pub allowed: String,
-}
+/// What every check returns: `DynamicsError::Invalid` naming the field.
+type Checked = Result<(), DynamicsError>;
 
 /// Most rail modes a run may ask for (each mode is a degree of freedom per rail, two with Timoshenko).
-pub const MAX_MODES: usize = 20_000;
+pub const MAX_MODES: usize = 2000;
+/// The shortest rail, in support spacings.
+pub const MIN_SPANS: f64 = 4.0;
 /// Highest running speed a run accepts, m/s (600 km/h: above any wheel–rail vehicle in service).
 pub const MAX_SPEED: f64 = crate::units::kmh_to_mps(600.0);
 
 /// The whole run description.
-pub fn simulation(sim: &Simulation) -> Result<(), Invalid> {
+pub fn simulation(sim: &Simulation) -> Checked {
     vehicle(&sim.vehicle)?;
     track(&sim.track)?;
     contact(&sim.contact)?;
@@ -30,60 +27,57 @@ pub fn simulation(sim: &Simulation) -> Result<(), Invalid> {
     run(&sim.run, &sim.vehicle)
 }
 
-pub fn vehicle(v: &VehicleParams) -> Result<(), Invalid> {
+/// Every field, whatever the kind: the lighter kinds still take their loads from the masses.
+pub fn vehicle(v: &VehicleParams) -> Checked {
     let p = "vehicle";
-    // The unsprung wheelset carries the whole axle load itself: body, bogie and suspension only load it.
-    let sprung = v.kind != VehicleKind::UnsprungWheelset;
-    positive(p, "car_body_mass", v.car_body_mass, "kg")?;
-    positive(p, "bogie_mass", v.bogie_mass, "kg")?;
-    positive(p, "wheelset_mass", v.wheelset_mass, "kg")?;
-    positive(p, "wheelset_roll_inertia", v.wheelset_roll_inertia, "kg·m²")?;
-    positive(p, "wheel_radius", v.wheel_radius, "m")?;
-    positive(p, "contact_span", v.contact_span, "m")?;
-    if v.kind == VehicleKind::Full {
-        positive(p, "car_body_roll_inertia", v.car_body_roll_inertia, "kg·m²")?;
-        positive(p, "car_body_pitch_inertia", v.car_body_pitch_inertia, "kg·m²")?;
-        positive(p, "bogie_roll_inertia", v.bogie_roll_inertia, "kg·m²")?;
-        positive(p, "bogie_pitch_inertia", v.bogie_pitch_inertia, "kg·m²")?;
-        positive(p, "wheelbase", v.wheelbase, "m")?;
-        // The two bogies must not overlap: their inner axles are bogie_centre_distance − wheelbase apart.
-        above(
-            p,
-            "bogie_centre_distance",
-            v.bogie_centre_distance,
-            v.wheelbase,
-            "m (the wheelbase)",
-        )?;
-        positive(p, "secondary_span", v.secondary_span, "m")?;
-        positive(p, "secondary_stiffness", v.secondary_stiffness, "N/m")?;
-        non_negative(p, "secondary_damping", v.secondary_damping, "N·s/m")?;
-        positive(
-            p,
-            "secondary_damper_series_stiffness",
-            v.secondary_damper_series_stiffness,
-            "N/m",
-        )?;
-    }
-    if sprung {
-        positive(p, "primary_span", v.primary_span, "m")?;
-        positive(p, "primary_stiffness", v.primary_stiffness, "N/m")?;
-        non_negative(p, "primary_damping", v.primary_damping, "N·s/m")?;
-        positive(
-            p,
+    for (field, value, unit) in [
+        ("car_body_mass", v.car_body_mass, "kg"),
+        ("car_body_roll_inertia", v.car_body_roll_inertia, "kg·m²"),
+        ("car_body_pitch_inertia", v.car_body_pitch_inertia, "kg·m²"),
+        ("bogie_mass", v.bogie_mass, "kg"),
+        ("bogie_roll_inertia", v.bogie_roll_inertia, "kg·m²"),
+        ("bogie_pitch_inertia", v.bogie_pitch_inertia, "kg·m²"),
+        ("wheelset_mass", v.wheelset_mass, "kg"),
+        ("wheelset_roll_inertia", v.wheelset_roll_inertia, "kg·m²"),
+        ("wheel_radius", v.wheel_radius, "m"),
+        ("wheelbase", v.wheelbase, "m"),
+        ("contact_span", v.contact_span, "m"),
+        ("primary_span", v.primary_span, "m"),
+        ("secondary_span", v.secondary_span, "m"),
+        ("primary_stiffness", v.primary_stiffness, "N/m"),
+        (
             "primary_damper_series_stiffness",
             v.primary_damper_series_stiffness,
             "N/m",
-        )?;
+        ),
+        ("secondary_stiffness", v.secondary_stiffness, "N/m"),
+        (
+            "secondary_damper_series_stiffness",
+            v.secondary_damper_series_stiffness,
+            "N/m",
+        ),
+        // A Maxwell element relaxes at k/c: it needs a damper.
+        ("primary_damping", v.primary_damping, "N·s/m"),
+        ("secondary_damping", v.secondary_damping, "N·s/m"),
+    ] {
+        check_positive(p, field, value, unit)?;
     }
-    Ok(())
+    // The two bogies must not overlap: their inner axles are bogie_centre_distance − wheelbase apart.
+    above(
+        p,
+        "bogie_centre_distance",
+        v.bogie_centre_distance,
+        v.wheelbase,
+        "m (the wheelbase)",
+    )
 }
 
-pub fn rail(prefix: &str, r: &RailSection) -> Result<(), Invalid> {
-    positive(prefix, "youngs_modulus", r.youngs_modulus, "Pa")?;
-    positive(prefix, "shear_modulus", r.shear_modulus, "Pa")?;
-    positive(prefix, "area", r.area, "m²")?;
-    positive(prefix, "second_moment", r.second_moment, "m⁴")?;
-    positive(prefix, "density", r.density, "kg/m³")?;
+pub fn rail(prefix: &str, r: &RailSection) -> Checked {
+    check_positive(prefix, "youngs_modulus", r.youngs_modulus, "Pa")?;
+    check_positive(prefix, "shear_modulus", r.shear_modulus, "Pa")?;
+    check_positive(prefix, "area", r.area, "m²")?;
+    check_positive(prefix, "second_moment", r.second_moment, "m⁴")?;
+    check_positive(prefix, "density", r.density, "kg/m³")?;
     let k = r.shear_coefficient;
     if !(k.is_finite() && k > 0.0 && k <= 1.0) {
         return Err(invalid(prefix, "shear_coefficient", k, "(0, 1]".into()));
@@ -91,41 +85,41 @@ pub fn rail(prefix: &str, r: &RailSection) -> Result<(), Invalid> {
     Ok(())
 }
 
-pub fn track(t: &TrackParams) -> Result<(), Invalid> {
+pub fn track(t: &TrackParams) -> Checked {
     let p = "track";
     rail("track.rail", &t.rail)?;
-    positive(p, "support_spacing", t.support_spacing, "m")?;
+    check_positive(p, "support_spacing", t.support_spacing, "m")?;
     spring_damper("track.pad", &t.pad)?;
     for (i, layer) in t.layers.iter().enumerate() {
         let prefix = format!("track.layers[{i}]");
-        positive(&prefix, "mass", layer.mass, "kg")?;
+        check_positive(&prefix, "mass", layer.mass, "kg")?;
         spring_damper(&format!("{prefix}.below"), &layer.below)?;
     }
-    // At least two spans, so that both a support and a mid-span lie inside the model.
-    let shortest = 2.0 * t.support_spacing;
+    // A few spans at least; whether the vehicle and the run fit is checked when the run is placed.
+    let shortest = MIN_SPANS * t.support_spacing;
     if !(t.length.is_finite() && t.length >= shortest) {
-        let allowed = format!("[{shortest}, ∞) m (two support spacings)");
+        let allowed = format!("[{shortest}, ∞) m ({MIN_SPANS} support spacings)");
         return Err(invalid(p, "length", t.length, allowed));
     }
     count(p, "modes", t.modes, 1, MAX_MODES)
 }
 
 /// A spring–damper in the load path: the spring must carry the static load, the damper may be absent.
-fn spring_damper(prefix: &str, s: &SpringDamper) -> Result<(), Invalid> {
-    positive(prefix, "stiffness", s.stiffness, "N/m")?;
+fn spring_damper(prefix: &str, s: &SpringDamper) -> Checked {
+    check_positive(prefix, "stiffness", s.stiffness, "N/m")?;
     non_negative(prefix, "damping", s.damping, "N·s/m")
 }
 
-pub fn contact(c: &ContactParams) -> Result<(), Invalid> {
+pub fn contact(c: &ContactParams) -> Checked {
     match c.hertz {
-        HertzCoefficient::Value { g } => positive("contact.hertz", "g", g, "m/N^(2/3)"),
+        HertzCoefficient::Value { g } => check_positive("contact.hertz", "g", g, "m/N^(2/3)"),
         HertzCoefficient::Conical | HertzCoefficient::Worn => Ok(()),
     }
 }
 
-pub fn solver(s: &SolverParams) -> Result<(), Invalid> {
+pub fn solver(s: &SolverParams) -> Checked {
     let p = "solver";
-    positive(p, "dt", s.dt, "s")?;
+    check_positive(p, "dt", s.dt, "s")?;
     unit_interval(p, "psi", s.psi)?;
     unit_interval(p, "phi", s.phi)?;
     let f = s.stability_force_factor;
@@ -137,18 +131,18 @@ pub fn solver(s: &SolverParams) -> Result<(), Invalid> {
 }
 
 /// The run settings; the flat wheelset must exist on `vehicle`.
-pub fn run(r: &RunParams, vehicle: &VehicleParams) -> Result<(), Invalid> {
+pub fn run(r: &RunParams, vehicle: &VehicleParams) -> Checked {
     let p = "run";
     non_negative(p, "approach", r.approach, "m")?;
     non_negative(p, "after_impact", r.after_impact, "s")?;
     impact_at(r.impact_at)?;
     count(p, "flat_wheelset", r.flat_wheelset, 0, vehicle.wheelsets() - 1)?;
-    positive(p, "p2_cutoff_hz", r.p2_cutoff_hz, "Hz")?;
+    check_positive(p, "p2_cutoff_hz", r.p2_cutoff_hz, "Hz")?;
     count(p, "record_every", r.record_every, 1, usize::MAX)
 }
 
 /// Where the impact lands: a fraction of the span in [0, 1).
-pub fn impact_at(at: ImpactPosition) -> Result<(), Invalid> {
+pub fn impact_at(at: ImpactPosition) -> Checked {
     let f = at.fraction();
     if !(f.is_finite() && (0.0..1.0).contains(&f)) {
         return Err(invalid(
@@ -162,7 +156,7 @@ pub fn impact_at(at: ImpactPosition) -> Result<(), Invalid> {
 }
 
 /// A running speed, m/s.
-pub fn speed(v: f64) -> Result<(), Invalid> {
+pub fn speed(v: f64) -> Checked {
     if !(v.is_finite() && v > 0.0 && v <= MAX_SPEED) {
         return Err(invalid("", "speed", v, format!("(0, {MAX_SPEED}] m/s")));
     }
@@ -173,54 +167,62 @@ pub fn speed(v: f64) -> Result<(), Invalid> {
 pub const MAX_BAND_POINTS: usize = 100_000;
 
 /// A frequency band: 0 < from_hz < to_hz, 2 … [`MAX_BAND_POINTS`] points.
-pub fn band(from_hz: f64, to_hz: f64, points: usize) -> Result<(), Invalid> {
-    positive("", "from_hz", from_hz, "Hz")?;
+pub fn band(from_hz: f64, to_hz: f64, points: usize) -> Checked {
+    check_positive("", "from_hz", from_hz, "Hz")?;
     above("", "to_hz", to_hz, from_hz, "Hz (from_hz)")?;
     count("", "points", points, 2, MAX_BAND_POINTS)
 }
 
-fn invalid(prefix: &str, field: &str, value: f64, allowed: String) -> Invalid {
+fn invalid(prefix: &str, field: &str, value: f64, allowed: String) -> DynamicsError {
     let parameter = if prefix.is_empty() {
         field.to_string()
     } else {
         format!("{prefix}.{field}")
     };
-    Invalid {
+    DynamicsError::Invalid {
         parameter,
         value,
         allowed,
     }
 }
 
-fn positive(prefix: &str, field: &str, value: f64, unit: &str) -> Result<(), Invalid> {
+/// `value` > 0 and finite, else `parameter = value is outside allowed`.
+pub fn positive(parameter: &str, value: f64, allowed: &str) -> Checked {
+    if value.is_finite() && value > 0.0 {
+        return Ok(());
+    }
+    Err(invalid("", parameter, value, allowed.to_string()))
+}
+
+fn check_positive(prefix: &str, field: &str, value: f64, unit: &str) -> Checked {
     if value.is_finite() && value > 0.0 {
         return Ok(());
     }
     Err(invalid(prefix, field, value, format!("(0, ∞) {unit}")))
 }
 
-fn non_negative(prefix: &str, field: &str, value: f64, unit: &str) -> Result<(), Invalid> {
+fn non_negative(prefix: &str, field: &str, value: f64, unit: &str) -> Checked {
     if value.is_finite() && value >= 0.0 {
         return Ok(());
     }
     Err(invalid(prefix, field, value, format!("[0, ∞) {unit}")))
 }
 
-fn above(prefix: &str, field: &str, value: f64, bound: f64, what: &str) -> Result<(), Invalid> {
+fn above(prefix: &str, field: &str, value: f64, bound: f64, what: &str) -> Checked {
     if value.is_finite() && value > bound {
         return Ok(());
     }
     Err(invalid(prefix, field, value, format!("({bound}, ∞) {what}")))
 }
 
-fn unit_interval(prefix: &str, field: &str, value: f64) -> Result<(), Invalid> {
+fn unit_interval(prefix: &str, field: &str, value: f64) -> Checked {
     if value.is_finite() && (0.0..=1.0).contains(&value) {
         return Ok(());
     }
     Err(invalid(prefix, field, value, "[0, 1]".into()))
 }
 
-fn count(prefix: &str, field: &str, value: usize, lo: usize, hi: usize) -> Result<(), Invalid> {
+fn count(prefix: &str, field: &str, value: usize, lo: usize, hi: usize) -> Checked {
     if (lo..=hi).contains(&value) {
         return Ok(());
     }
@@ -235,7 +237,7 @@ fn count(prefix: &str, field: &str, value: usize, lo: usize, hi: usize) -> Resul
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::dynamics::params::{SupportLayer, TrackParams};
+    use crate::dynamics::params::{SupportLayer, TrackParams, VehicleKind};
 
     fn message(sim: &Simulation) -> String {
         simulation(sim).unwrap_err().to_string()
@@ -243,16 +245,16 @@ mod tests {
 
     #[test]
     fn shipped_defaults_are_valid() {
-        assert_eq!(simulation(&Simulation::default()), Ok(()));
+        assert!(simulation(&Simulation::default()).is_ok());
         let ballasted = Simulation {
             track: TrackParams::ballasted(),
             ..Simulation::default()
         };
-        assert_eq!(simulation(&ballasted), Ok(()));
+        assert!(simulation(&ballasted).is_ok());
         for kind in [VehicleKind::SingleWheelset, VehicleKind::UnsprungWheelset] {
             let mut sim = Simulation::default();
             sim.vehicle.kind = kind;
-            assert_eq!(simulation(&sim), Ok(()), "{kind:?}");
+            assert!(simulation(&sim).is_ok(), "{kind:?}");
         }
     }
 
@@ -306,7 +308,7 @@ mod tests {
     fn the_flat_wheelset_must_exist() {
         let mut sim = Simulation::default();
         sim.run.flat_wheelset = 3;
-        assert_eq!(simulation(&sim), Ok(()));
+        assert!(simulation(&sim).is_ok());
         sim.run.flat_wheelset = 4;
         assert_eq!(message(&sim), "run.flat_wheelset = 4 is outside 0 … 3");
         sim.vehicle.kind = VehicleKind::SingleWheelset;
@@ -315,15 +317,10 @@ mod tests {
     }
 
     #[test]
-    fn unused_parts_are_not_checked() {
-        // An unsprung wheelset has no suspension: a zero primary spring there is not an error.
+    fn maxwell_dampers_need_damping() {
         let mut sim = Simulation::default();
-        sim.vehicle.kind = VehicleKind::UnsprungWheelset;
-        sim.vehicle.primary_stiffness = 0.0;
-        sim.vehicle.car_body_pitch_inertia = 0.0;
-        assert_eq!(simulation(&sim), Ok(()));
-        sim.vehicle.kind = VehicleKind::SingleWheelset;
-        assert_eq!(message(&sim), "vehicle.primary_stiffness = 0 is outside (0, ∞) N/m");
+        sim.vehicle.secondary_damping = 0.0;
+        assert_eq!(message(&sim), "vehicle.secondary_damping = 0 is outside (0, ∞) N·s/m");
     }
 
     #[test]
@@ -342,10 +339,10 @@ mod tests {
         sim.track.length = 1.0;
         assert_eq!(
             message(&sim),
-            "track.length = 1 is outside [1.3, ∞) m (two support spacings)"
+            "track.length = 1 is outside [2.6, ∞) m (4 support spacings)"
         );
         assert!(speed(f64::NAN).is_err() && speed(0.0).is_err() && speed(50.0).is_ok());
-        assert_eq!(band(10.0, 2000.0, 2), Ok(()));
+        assert!(band(10.0, 2000.0, 2).is_ok());
         assert_eq!(
             band(10.0, 5.0, 100).unwrap_err().to_string(),
             "to_hz = 5 is outside (10, ∞) Hz (from_hz)"

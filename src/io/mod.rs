@@ -6,6 +6,8 @@ pub mod figure;
 pub mod mesh_export;
 pub mod preset;
 pub mod roughness;
+pub mod run_export;
+pub mod run_record;
 pub mod surface_export;
 pub mod surface_import;
 

@@ -5,7 +5,7 @@
 
 use super::atomic::{WriteError, write_atomic};
 use crate::dynamics::params::{ContactParams, RunParams, Simulation, SolverParams, TrackParams, VehicleParams};
-use crate::dynamics::validate::{self, Invalid};
+use crate::dynamics::{DynamicsError, validate};
 use crate::geometry::{FlatParams, FlatSurface, ParamError};
 use crate::units::{m_to_mm, mm_to_m};
 use serde::{Deserialize, Serialize};
@@ -69,7 +69,7 @@ pub enum PresetError {
     #[error("preset {}: {source}", .path.display())]
     Invalid { path: PathBuf, source: ParamError },
     #[error("preset {}: {source}", .path.display())]
-    Dynamics { path: PathBuf, source: Invalid },
+    Dynamics { path: PathBuf, source: DynamicsError },
     #[error("preset {} has version {version}, which has no '{object}' object; set \"version\": {DYNAMICS_VERSION}", .path.display())]
     ObjectTooNew {
         path: PathBuf,
