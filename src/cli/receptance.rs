@@ -119,7 +119,7 @@ pub fn run(args: &ReceptanceArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     for p in &points {
         writeln!(
             out,
-            "{},{},{},{},{}",
+            "{},{:e},{},{:e},{}",
             p.frequency_hz,
             p.support_magnitude_m_per_n,
             p.support_phase_rad,
