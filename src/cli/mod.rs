@@ -5,7 +5,9 @@ mod domain;
 mod info;
 mod mesh;
 mod profile;
+mod receptance;
 mod reconstruct;
+mod simulate;
 
 use crate::geometry::{FlatDims, FlatParams, FlatSurface};
 use crate::units::mm_to_m;
@@ -44,6 +46,11 @@ pub enum Command {
     /// Flat surface reconstructed from measured roughness files (cubic B-spline), with its size, depth
     /// and optionally the fitted model.
     Reconstruct(reconstruct::ReconstructArgs),
+    /// One vehicle–track run over the flat: P1, P2, contact loss, static load, and the time histories
+    /// (--out) with the inputs that repeat the run.
+    Simulate(simulate::SimulateArgs),
+    /// The track's vertical point receptance at a support and at mid-span, with its resonances.
+    Receptance(receptance::ReceptanceArgs),
 }
 
 /// d, α and the two radii, shared by every subcommand.
@@ -121,6 +128,8 @@ pub fn run(command: &Command, out: &mut dyn Write) -> anyhow::Result<()> {
         Command::Profile(args) => profile::run(args, out),
         Command::Mesh(args) => mesh::run(args, out),
         Command::Reconstruct(args) => reconstruct::run(args, out),
+        Command::Simulate(args) => simulate::run(args, out),
+        Command::Receptance(args) => receptance::run(args, out),
         Command::Explore { preset } => {
             let preset = preset.as_deref().map(crate::io::preset::Preset::load).transpose()?;
             crate::app::run(preset).map_err(|e| anyhow::anyhow!("cannot open the explorer window: {e}"))
