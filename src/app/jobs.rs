@@ -1,7 +1,10 @@
 //! Work off the UI thread: file dialogs, loading, saving and exports run on worker threads and send
-//! their outcome back; the UI polls once a frame and never waits.
+//! their outcome back; the UI polls once a frame and never waits. Long computations report progress and
+//! stop when cancelled.
 
 use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::mpsc::{Receiver, Sender, channel};
 
 /// What a finished job reports.
@@ -119,28 +122,76 @@ impl Drop for Reply {
     }
 }
 
+/// Progress and a cancel flag, shared between a background computation and the UI that watches it.
+#[derive(Default, Debug)]
+pub struct Control {
+    cancelled: AtomicBool,
+    /// The fraction done, as the bits of an f64.
+    progress: AtomicU64,
+}
+
+impl Control {
+    /// Asks the work to stop; work that honours it returns early.
+    pub fn cancel(&self) {
+        self.cancelled.store(true, Ordering::Relaxed);
+    }
+
+    pub fn is_cancelled(&self) -> bool {
+        self.cancelled.load(Ordering::Relaxed)
+    }
+
+    /// Fraction done, 0 … 1.
+    pub fn progress(&self) -> f64 {
+        f64::from_bits(self.progress.load(Ordering::Relaxed))
+    }
+
+    pub fn set_progress(&self, fraction: f64) {
+        let fraction = if fraction.is_nan() {
+            0.0
+        } else {
+            fraction.clamp(0.0, 1.0)
+        };
+        self.progress.store(fraction.to_bits(), Ordering::Relaxed);
+    }
+}
+
 /// One background computation with a typed result, for a panel that owns its work (loading files,
-/// reconstructing). A panic in the work arrives as an error, never as silence.
+/// reconstructing, a dynamics run). The work gets a [`Control`] to report progress and to see a cancel.
+/// Starting again cancels the computation still running and drops its result unseen; a panic in the
+/// work arrives as an error, never as silence.
 pub struct Task<T> {
     rx: Option<Receiver<Result<T, String>>>,
+    control: Option<Arc<Control>>,
 }
 
 impl<T> Default for Task<T> {
     fn default() -> Self {
-        Self { rx: None }
+        Self {
+            rx: None,
+            control: None,
+        }
     }
 }
 
 impl<T: Send + 'static> Task<T> {
-    /// Starts `work` on a new thread; a result still pending from an earlier start is abandoned.
+    /// Starts `work`, which neither reports progress nor looks at a cancel, on a new thread.
     pub fn start(&mut self, ctx: &egui::Context, work: impl FnOnce() -> T + Send + 'static) {
+        self.start_controlled(ctx, move |_| work());
+    }
+
+    /// Starts `work` on a new thread with its own [`Control`]; the computation still running from an
+    /// earlier start is cancelled and its result is never delivered.
+    pub fn start_controlled(&mut self, ctx: &egui::Context, work: impl FnOnce(&Control) -> T + Send + 'static) {
+        self.cancel();
+        let control = Arc::new(Control::default());
         let (tx, rx) = channel();
         let wake = ctx.clone();
         let failed = tx.clone();
+        let shared = Arc::clone(&control);
         let spawned = std::thread::Builder::new()
             .name("wheelflat task".into())
             .spawn(move || {
-                let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(work))
+                let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| work(&shared)))
                     .map_err(|_| "internal error in a background task".to_string());
                 let _ = tx.send(result);
                 wake.request_repaint();
@@ -149,6 +200,7 @@ impl<T: Send + 'static> Task<T> {
             let _ = failed.send(Err(format!("cannot start a background task: {e}")));
         }
         self.rx = Some(rx);
+        self.control = Some(control);
     }
 
     /// The result, once it is there.
@@ -156,18 +208,137 @@ impl<T: Send + 'static> Task<T> {
         let result = self.rx.as_ref()?.try_recv();
         match result {
             Ok(value) => {
-                self.rx = None;
+                self.finish();
                 Some(value)
             }
             Err(std::sync::mpsc::TryRecvError::Empty) => None,
             Err(std::sync::mpsc::TryRecvError::Disconnected) => {
-                self.rx = None;
+                self.finish();
                 Some(Err("a background task ended without an answer".into()))
             }
         }
     }
 
+    fn finish(&mut self) {
+        self.rx = None;
+        self.control = None;
+    }
+}
+
+impl<T> Task<T> {
     pub fn busy(&self) -> bool {
         self.rx.is_some()
+    }
+
+    /// Fraction done of the running computation, 0 … 1; None when nothing runs.
+    pub fn progress(&self) -> Option<f64> {
+        self.control.as_ref().map(|c| c.progress())
+    }
+
+    /// Asks the running computation to stop. Its answer (for work that honours the cancel, usually an
+    /// error saying so) still arrives through [`Task::poll`].
+    pub fn cancel(&self) {
+        if let Some(c) = &self.control {
+            c.cancel();
+        }
+    }
+
+    /// True once [`Task::cancel`] was called on the running computation.
+    pub fn cancelling(&self) -> bool {
+        self.control.as_ref().is_some_and(|c| c.is_cancelled())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::time::{Duration, Instant};
+
+    /// Polls until the task answers (the work runs on a real thread).
+    fn wait<T: Send + 'static>(task: &mut Task<T>) -> Result<T, String> {
+        let start = Instant::now();
+        loop {
+            if let Some(result) = task.poll() {
+                return result;
+            }
+            assert!(start.elapsed() < Duration::from_secs(10), "the task did not answer");
+            std::thread::sleep(Duration::from_millis(2));
+        }
+    }
+
+    /// Work that reports half done and waits for a cancel (at most 10 s); true if it saw one.
+    fn until_cancelled(control: &Control) -> bool {
+        control.set_progress(0.5);
+        let start = Instant::now();
+        while start.elapsed() < Duration::from_secs(10) {
+            if control.is_cancelled() {
+                return true;
+            }
+            std::thread::sleep(Duration::from_millis(1));
+        }
+        false
+    }
+
+    #[test]
+    fn cancel_is_seen_by_the_work_and_progress_by_the_watcher() {
+        let ctx = egui::Context::default();
+        let mut task = Task::default();
+        task.start_controlled(&ctx, until_cancelled);
+        let start = Instant::now();
+        while task.progress() != Some(0.5) {
+            assert!(start.elapsed() < Duration::from_secs(10), "no progress seen");
+            std::thread::sleep(Duration::from_millis(1));
+        }
+        assert!(task.busy() && !task.cancelling());
+        task.cancel();
+        assert!(task.cancelling());
+        assert_eq!(wait(&mut task), Ok(true));
+        assert!(!task.busy() && task.progress().is_none());
+    }
+
+    #[test]
+    fn a_superseded_result_is_never_delivered() {
+        let ctx = egui::Context::default();
+        let mut task = Task::default();
+        let saw_cancel = Arc::new(AtomicBool::new(false));
+        let flag = Arc::clone(&saw_cancel);
+        task.start_controlled(&ctx, move |c| {
+            flag.store(until_cancelled(c), Ordering::SeqCst);
+            1
+        });
+        // The second start cancels the first, which then answers at once; the second answers later.
+        task.start(&ctx, || {
+            std::thread::sleep(Duration::from_millis(50));
+            2
+        });
+        assert_eq!(wait(&mut task), Ok(2));
+        assert!(
+            saw_cancel.load(Ordering::SeqCst),
+            "the first computation was not cancelled"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+        assert!(task.poll().is_none(), "a second answer arrived");
+    }
+
+    #[test]
+    fn a_panic_arrives_as_an_error() {
+        let ctx = egui::Context::default();
+        let mut task: Task<u32> = Task::default();
+        task.start(&ctx, || panic!("broken work"));
+        let result = wait(&mut task);
+        assert!(
+            result.as_ref().is_err_and(|e| e.contains("internal error")),
+            "{result:?}"
+        );
+    }
+
+    #[test]
+    fn progress_is_clamped_to_the_unit_interval() {
+        let c = Control::default();
+        assert_eq!(c.progress(), 0.0);
+        c.set_progress(1.7);
+        assert_eq!(c.progress(), 1.0);
+        c.set_progress(f64::NAN);
+        assert_eq!(c.progress(), 0.0);
     }
 }
