@@ -12,3 +12,41 @@ pub fn mm_to_m(mm: f64) -> f64 {
 pub fn m_to_mm(m: f64) -> f64 {
     m / M_PER_MM
 }
+
+/// Metres per second per kilometre per hour.
+pub const MS_PER_KMH: f64 = 1.0 / 3.6;
+
+/// Kilometres per hour to metres per second.
+pub fn kmh_to_ms(kmh: f64) -> f64 {
+    kmh * MS_PER_KMH
+}
+
+/// Metres per second to kilometres per hour.
+pub fn ms_to_kmh(ms: f64) -> f64 {
+    ms / MS_PER_KMH
+}
+
+/// Newtons to kilonewtons.
+pub fn n_to_kn(n: f64) -> f64 {
+    n * 1e-3
+}
+
+/// Seconds to milliseconds.
+pub fn s_to_ms(s: f64) -> f64 {
+    s * 1e3
+}
+
+/// Seconds to microseconds.
+pub fn s_to_us(s: f64) -> f64 {
+    s * 1e6
+}
+
+/// Microseconds to seconds.
+pub fn us_to_s(us: f64) -> f64 {
+    us * 1e-6
+}
+
+/// Milliseconds to seconds.
+pub fn ms_to_s(ms: f64) -> f64 {
+    ms * 1e-3
+}

@@ -3,6 +3,7 @@
 //! line in [`WheelflatApp::new`].
 
 mod domain_plot;
+mod dynamics;
 mod export;
 mod guide;
 mod history;
@@ -64,6 +65,7 @@ impl WheelflatApp {
             Box::new(reconstruction::ReconstructionWorkspace::new(
                 cc.wgpu_render_state.as_ref(),
             )),
+            Box::new(dynamics::DynamicsWorkspace::default()),
             Box::new(guide::GuideWorkspace),
         ];
         Self {
