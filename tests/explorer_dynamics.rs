@@ -22,21 +22,26 @@ fn dynamics_tab() -> Harness<'static, WheelflatApp> {
         std::thread::sleep(std::time::Duration::from_millis(10));
         h.step();
     }
-    h.run();
+    settle(&mut h);
     h
+}
+
+/// A few frames: background work (the receptance, a run) keeps the UI repainting, so it never settles.
+fn settle(h: &mut Harness<'static, WheelflatApp>) {
+    h.run_steps(4);
 }
 
 /// Picks `option` in the combo box labelled `label`.
 fn choose(h: &mut Harness<'static, WheelflatApp>, label: &str, option: &str) {
     h.get_by_role_and_label(Role::ComboBox, label).click();
-    h.run();
+    settle(h);
     h.get_by_label(option).click();
-    h.run();
+    settle(h);
 }
 
 fn set_number(h: &mut Harness<'static, WheelflatApp>, label: &str, value: f64) {
     h.get_by_role_and_label(Role::SpinButton, label).set_value_accesskit(value);
-    h.run();
+    settle(h);
 }
 
 /// The value cell of the results table's row `name`.
@@ -62,13 +67,13 @@ fn number(text: &str) -> f64 {
 /// A short run: one wheelset on a short rail.
 fn fast_run(h: &mut Harness<'static, WheelflatApp>) {
     choose(h, "Vehicle", "single wheelset");
-    set_number(h, "Rail length", 12.0);
+    set_number(h, "Rail length", 16.0);
     set_number(h, "Rail modes", 60.0);
     set_number(h, "After impact", 10.0);
     h.get_by_label("Run").click();
     let text = wait_for_notice(h, "dynamics run");
     assert!(text.contains("run done"), "{text}");
-    h.run();
+    settle(h);
 }
 
 #[test]
@@ -130,7 +135,7 @@ fn cancel_stops_a_run() {
     let text = wait_for_notice(&mut h, "dynamics run");
     assert_eq!(text, "dynamics run cancelled");
     assert_eq!(h.state().session.notice.as_ref().unwrap().level, Level::Info);
-    h.run();
+    settle(&mut h);
     assert!(h.query_by_label("run cancelled").is_some());
     assert!(h.query_by_label("No run yet: set it up and press Run.").is_some());
 }
@@ -146,7 +151,7 @@ fn the_scrubber_moves_the_cursor() {
     assert!(end > 1.0, "run of {end} ms");
     let target = (0.6 * end * 1000.0).round() / 1000.0;
     scrubber.set_value_accesskit(target);
-    h.run();
+    settle(&mut h);
     let shown = number(cursor(&h).trim_start_matches("cursor at t = "));
     // The cursor sits on the last sample at or before the scrubbed time (one sample every step).
     let step_ms = number(&cell(&h, "time step")) * 1e-3;

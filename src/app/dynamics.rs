@@ -4,7 +4,6 @@
 //! receptance. Plots export as PNG, SVG or CSV, the histories as a CSV table.
 
 mod animation;
-mod engine;
 mod plots;
 mod run_csv;
 mod setup;
@@ -13,12 +12,13 @@ use super::Workspace;
 use super::export::export_figure;
 use super::jobs::{Outcome, Task};
 use super::session::{Level, Session};
-use crate::dynamics::{Simulation, TrackParams};
+use crate::dynamics::{
+    DynamicsError, FlatInput, FlatSource, Receptance, RunOutput, Simulation, TrackParams, receptance, simulate,
+};
 use crate::io::figure::{Figure, FigureFormat};
 use crate::units::{kmh_to_ms, n_to_kn, s_to_ms, s_to_us};
 use animation::{Animation, sample_at};
 use egui::RichText;
-use engine::{DynamicsError, FlatInput, FlatSource, Receptance, RunOutput};
 use setup::Setup;
 use std::f64::consts::PI;
 use std::path::PathBuf;
@@ -28,7 +28,7 @@ use std::sync::Arc;
 /// 460 mm wheel).
 const TREAD_SAMPLES: usize = 4096;
 /// Band and resolution of the receptance plot.
-const RECEPTANCE_HZ: (f64, f64, usize) = (20.0, 3000.0, 300);
+const RECEPTANCE_HZ: (f64, f64, usize) = (20.0, 3000.0, 150);
 
 /// A finished run with what it was run from.
 pub struct Finished {
@@ -90,9 +90,10 @@ pub struct DynamicsWorkspace {
     last: Option<Finished>,
     status: Status,
     receptance: Task<Result<Receptance, DynamicsError>>,
-    /// The track of the receptance shown or being computed.
+    /// The track of the receptance being computed or last computed.
     receptance_for: Option<TrackParams>,
-    receptance_result: Option<Result<Receptance, String>>,
+    /// The last receptance, with its track's name.
+    receptance_result: Option<(String, Result<Receptance, String>)>,
     animation: Animation,
 }
 
@@ -119,7 +120,7 @@ impl DynamicsWorkspace {
         let speed = kmh_to_ms(self.setup.speed_kmh);
         let (s, f) = (sim.clone(), flat.clone());
         self.run
-            .start_controlled(ctx, move |control| engine::simulate(&s, &f, speed, control));
+            .start_controlled(ctx, move |control| simulate(&s, &f, speed, control));
         self.pending = Some((sim, flat, self.setup.describe()));
         self.status = Status::Running;
     }
@@ -157,21 +158,19 @@ impl DynamicsWorkspace {
         self.status = Status::Failed(message);
     }
 
-    /// Starts the receptance of the set-up's track when it is not the one shown.
+    /// Keeps the receptance plot on the set-up's track: one computation at a time (it cannot be
+    /// cancelled), started again when it ends if the track changed meanwhile.
     fn update_receptance(&mut self, ctx: &egui::Context) {
         if let Some(result) = self.receptance.poll() {
-            self.receptance_result = Some(match result {
-                Ok(r) => r.map_err(|e| e.to_string()),
-                Err(e) => Err(e),
-            });
+            let name = self.receptance_for.as_ref().map_or(String::new(), |t| t.name.clone());
+            self.receptance_result = Some((name, result.and_then(|r| r.map_err(|e| e.to_string()))));
         }
         let track = self.setup.track_params();
-        if self.receptance_for.as_ref() != Some(&track) {
+        if !self.receptance.busy() && self.receptance_for.as_ref() != Some(&track) {
             let t = track.clone();
             let (from, to, n) = RECEPTANCE_HZ;
-            self.receptance.start(ctx, move || engine::receptance(&t, from, to, n));
+            self.receptance.start(ctx, move || receptance(&t, from, to, n));
             self.receptance_for = Some(track);
-            self.receptance_result = None;
         }
     }
 
@@ -335,23 +334,23 @@ impl DynamicsWorkspace {
 
     fn receptance_ui(&mut self, ui: &mut egui::Ui, session: &mut Session) {
         ui.heading("Track receptance");
-        let track = self.receptance_for.as_ref().map_or(String::new(), |t| t.name.clone());
+        if self.receptance.busy() {
+            ui.horizontal(|ui| {
+                ui.spinner();
+                ui.label("computing the receptance of the track as set…");
+            });
+        }
         match &self.receptance_result {
-            None => {
-                ui.horizontal(|ui| {
-                    ui.spinner();
-                    ui.label("computing the receptance…");
-                });
-            }
-            Some(Err(e)) => {
+            None => {}
+            Some((_, Err(e))) => {
                 ui.label(RichText::new(format!("receptance failed: {e}")).color(ui.visuals().error_fg_color));
             }
-            Some(Ok(r)) => {
+            Some((track, Ok(r))) => {
                 ui.label(format!(
                     "pinned–pinned {:.0} Hz, static flexibility {:.3e} m/N",
                     r.pinned_pinned_hz, r.static_flexibility
                 ));
-                let figure = plots::receptance_figure(r, &track);
+                let figure = plots::receptance_figure(r, track);
                 plots::show(ui, "receptance plot", &figure, None);
                 Self::export_buttons(ui, session, "receptance plot", || figure);
             }

@@ -4,7 +4,8 @@
 
 use std::path::PathBuf;
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+
+pub use crate::dynamics::Control;
 use std::sync::mpsc::{Receiver, Sender, channel};
 
 /// What a finished job reports.
@@ -122,39 +123,6 @@ impl Drop for Reply {
     }
 }
 
-/// Progress and a cancel flag, shared between a background computation and the UI that watches it.
-#[derive(Default, Debug)]
-pub struct Control {
-    cancelled: AtomicBool,
-    /// The fraction done, as the bits of an f64.
-    progress: AtomicU64,
-}
-
-impl Control {
-    /// Asks the work to stop; work that honours it returns early.
-    pub fn cancel(&self) {
-        self.cancelled.store(true, Ordering::Relaxed);
-    }
-
-    pub fn is_cancelled(&self) -> bool {
-        self.cancelled.load(Ordering::Relaxed)
-    }
-
-    /// Fraction done, 0 … 1.
-    pub fn progress(&self) -> f64 {
-        f64::from_bits(self.progress.load(Ordering::Relaxed))
-    }
-
-    pub fn set_progress(&self, fraction: f64) {
-        let fraction = if fraction.is_nan() {
-            0.0
-        } else {
-            fraction.clamp(0.0, 1.0)
-        };
-        self.progress.store(fraction.to_bits(), Ordering::Relaxed);
-    }
-}
-
 /// One background computation with a typed result, for a panel that owns its work (loading files,
 /// reconstructing, a dynamics run). The work gets a [`Control`] to report progress and to see a cancel.
 /// Starting again cancels the computation still running and drops its result unseen; a panic in the
@@ -252,6 +220,7 @@ impl<T> Task<T> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::sync::atomic::{AtomicBool, Ordering};
     use std::time::{Duration, Instant};
 
     /// Polls until the task answers (the work runs on a real thread).
@@ -330,15 +299,5 @@ mod tests {
             result.as_ref().is_err_and(|e| e.contains("internal error")),
             "{result:?}"
         );
-    }
-
-    #[test]
-    fn progress_is_clamped_to_the_unit_interval() {
-        let c = Control::default();
-        assert_eq!(c.progress(), 0.0);
-        c.set_progress(1.7);
-        assert_eq!(c.progress(), 1.0);
-        c.set_progress(f64::NAN);
-        assert_eq!(c.progress(), 0.0);
     }
 }

@@ -2,7 +2,7 @@
 //! the contact loss, rail and wheelset displacement, and the track's receptance.
 
 use super::Finished;
-use super::engine::Receptance;
+use crate::dynamics::{Receptance, ReceptancePoint};
 use crate::app::plotting::{self, PALETTE};
 use crate::io::figure::{Figure, Series, SeriesKind};
 use crate::units::{m_to_mm, n_to_kn, s_to_ms};
@@ -140,7 +140,7 @@ pub fn displacement_figure(run: &Finished) -> Figure {
 /// The point receptance at a support and at mid-span (log magnitude), pinned–pinned and the other
 /// resonances marked.
 pub fn receptance_figure(r: &Receptance, track: &str) -> Figure {
-    let curve = |m: fn(&super::engine::ReceptancePoint) -> f64| -> Vec<[f64; 2]> {
+    let curve = |m: fn(&ReceptancePoint) -> f64| -> Vec<[f64; 2]> {
         r.points
             .iter()
             .filter(|p| m(p) > 0.0)

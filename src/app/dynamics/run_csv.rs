@@ -1,6 +1,6 @@
 //! A run's time histories as one wide CSV table (SI units, each column named with its unit).
 
-use super::engine::Histories;
+use crate::dynamics::Histories;
 use super::plots::wheel_name;
 
 /// Header and one row per recorded sample.

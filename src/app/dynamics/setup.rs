@@ -1,8 +1,7 @@
 //! What a run is set up from: vehicle, track, speed, flat source, input mode, impact position and the
 //! solver's step, and how they become the engine's [`Simulation`] and [`FlatInput`].
 
-use super::engine::{FlatInput, FlatSource, InputMode};
-use crate::dynamics::{ImpactPosition, Simulation, TrackParams, VehicleKind};
+use crate::dynamics::{FlatInput, FlatSource, ImpactPosition, InputMode, Simulation, TrackParams, VehicleKind};
 use crate::geometry::FlatSurface;
 use crate::geometry::baselines::{Baseline, MODEL_NAMES};
 use crate::units::{m_to_mm, mm_to_m, ms_to_s, s_to_ms, s_to_us, us_to_s};
