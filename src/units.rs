@@ -37,3 +37,18 @@ pub fn s_to_ms(s: f64) -> f64 {
 pub fn rad_to_mrad(rad: f64) -> f64 {
     rad * 1e3
 }
+
+/// Seconds to microseconds.
+pub fn s_to_us(s: f64) -> f64 {
+    s * 1e6
+}
+
+/// Microseconds to seconds.
+pub fn us_to_s(us: f64) -> f64 {
+    us * 1e-6
+}
+
+/// Milliseconds to seconds.
+pub fn ms_to_s(ms: f64) -> f64 {
+    ms * 1e-3
+}
