@@ -6,7 +6,7 @@ mod support;
 use std::path::Path;
 use std::process::{Command, Output};
 use wheelflat::dynamics::{Simulation, TrackParams};
-use wheelflat::geometry::{FlatGeometry, FlatParams, FlatSurface};
+use wheelflat::geometry::{FlatParams, FlatSurface};
 use wheelflat::io::preset::Preset;
 use wheelflat::io::run_export::read_run_inputs;
 use wheelflat::io::run_record::RunInputs;

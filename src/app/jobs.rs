@@ -14,7 +14,7 @@ pub enum Outcome {
     /// A file was written.
     Wrote(PathBuf),
     /// A preset was read and validated.
-    PresetLoaded(crate::io::preset::Preset, PathBuf),
+    PresetLoaded(Box<crate::io::preset::Preset>, PathBuf),
     /// A file dialog returned a path for `purpose`.
     Picked { purpose: PathPurpose, path: PathBuf },
     /// The user closed a dialog without choosing.

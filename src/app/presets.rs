@@ -100,7 +100,7 @@ pub fn pick(path: Option<PathBuf>, purpose: PathPurpose) -> Outcome {
 
 pub fn load(session: &mut Session, path: PathBuf) {
     session.jobs.spawn("load preset", move || match Preset::load(&path) {
-        Ok(preset) => Outcome::PresetLoaded(preset, path),
+        Ok(preset) => Outcome::PresetLoaded(Box::new(preset), path),
         Err(e) => Outcome::Failed(e.to_string()),
     });
 }
@@ -158,6 +158,6 @@ mod tests {
         let Outcome::PresetLoaded(loaded, _) = finish(&mut again) else {
             panic!("the saved preset loads")
         };
-        assert_eq!(loaded, saved);
+        assert_eq!(*loaded, saved);
     }
 }

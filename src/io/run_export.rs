@@ -69,7 +69,7 @@ fn si(v: f64) -> f64 {
 
 /// The wheel of index 2·wheelset + side (0 left, 1 right), as a column name.
 fn wheel_name(index: usize) -> String {
-    let side = if index % 2 == 0 { "left" } else { "right" };
+    let side = if index.is_multiple_of(2) { "left" } else { "right" };
     format!("wheelset{}_{side}", index / 2 + 1)
 }
 
