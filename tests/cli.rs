@@ -1,23 +1,9 @@
 //! The command line as scripts use it: output formats, field names and errors.
 
-use std::process::{Command, Output};
+mod support;
 
-fn wheelflat(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_wheelflat"))
-        .args(args)
-        .output()
-        .expect("run wheelflat")
-}
-
-fn json(args: &[&str]) -> serde_json::Value {
-    let out = wheelflat(args);
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("valid JSON")
-}
+use std::process::Command;
+use support::cli::{json, wheelflat};
 
 fn csv(args: &[&str]) -> Vec<(f64, f64)> {
     let out = wheelflat(args);

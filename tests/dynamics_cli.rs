@@ -4,29 +4,12 @@
 mod support;
 
 use std::path::Path;
-use std::process::{Command, Output};
+use support::cli::{json, wheelflat};
 use wheelflat::dynamics::{Simulation, TrackParams};
 use wheelflat::geometry::{FlatParams, FlatSurface};
 use wheelflat::io::preset::Preset;
 use wheelflat::io::run_export::read_run_inputs;
 use wheelflat::io::run_record::RunInputs;
-
-fn wheelflat(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_wheelflat"))
-        .args(args)
-        .output()
-        .expect("run wheelflat")
-}
-
-fn json(args: &[&str]) -> serde_json::Value {
-    let out = wheelflat(args);
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("valid JSON")
-}
 
 /// A run's JSON, with `--json` added.
 fn simulate(args: &[&str]) -> serde_json::Value {

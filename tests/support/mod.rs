@@ -1,6 +1,7 @@
 //! Shared test support; each test crate uses a part of it.
 #![allow(dead_code)]
 
+pub mod cli;
 pub mod explorer;
 pub mod reconstruction_ui;
 pub mod roughness;
