@@ -67,6 +67,18 @@ struct Inputs<'a> {
     points: usize,
 }
 
+/// A band check's error in the words of the command line: `--to-hz 5 is outside …`.
+fn as_option(e: dynamics::DynamicsError) -> anyhow::Error {
+    match e {
+        dynamics::DynamicsError::Invalid {
+            parameter,
+            value,
+            allowed,
+        } => anyhow::anyhow!("--{} {value} is outside {allowed}", parameter.replace('_', "-")),
+        other => other.into(),
+    }
+}
+
 const COLUMNS: &str =
     "frequency_hz,support_magnitude_m_per_n,support_phase_rad,midspan_magnitude_m_per_n,midspan_phase_rad";
 
@@ -76,8 +88,7 @@ pub fn run(args: &ReceptanceArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         None => preset::default_dynamics(),
     };
     let track = preset.simulation().track;
-    validate::band(args.from_hz, args.to_hz, args.points)
-        .map_err(|e| anyhow::anyhow!("--{}", e.to_string().replacen('_', "-", 1)))?;
+    validate::band(args.from_hz, args.to_hz, args.points).map_err(as_option)?;
     let r = dynamics::receptance(&track, args.from_hz, args.to_hz, args.points)?;
     let points: Vec<Point> = r
         .points

@@ -17,6 +17,7 @@ use serde::Serialize;
 use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 /// The options as parsed, and which flat options were given on the command line (they override the
@@ -305,32 +306,38 @@ fn flat_source(args: &SimulateArgs, params: &FlatParams) -> anyhow::Result<(Flat
 /// A progress line on a terminal's stderr for runs longer than this.
 const QUIET_FOR: Duration = Duration::from_secs(1);
 
-/// Runs the simulation on a worker thread, showing its progress on stderr when that is a terminal
-/// and the run takes longer than [`QUIET_FOR`].
+/// Runs the simulation, with a watcher that shows its progress on stderr when that is a terminal and
+/// the run takes longer than [`QUIET_FOR`].
 fn run_with_progress(
     sim: &dynamics::Simulation,
     flat: &FlatInput,
     speed: f64,
 ) -> Result<RunOutput, dynamics::DynamicsError> {
     let control = Control::default();
-    let show = std::io::stderr().is_terminal();
-    let start = Instant::now();
-    let result = std::thread::scope(|scope| {
-        let worker = scope.spawn(|| dynamics::simulate(sim, flat, speed, &control));
-        let mut shown = false;
-        while !worker.is_finished() {
-            std::thread::sleep(Duration::from_millis(100));
-            if show && start.elapsed() > QUIET_FOR {
-                eprint!("\rsimulating: {:3.0} %", 100.0 * control.progress());
-                shown = true;
+    if !std::io::stderr().is_terminal() {
+        return dynamics::simulate(sim, flat, speed, &control);
+    }
+    let done = AtomicBool::new(false);
+    std::thread::scope(|scope| {
+        let watcher = scope.spawn(|| {
+            let start = Instant::now();
+            let mut shown = false;
+            while !done.load(Ordering::Relaxed) {
+                std::thread::park_timeout(Duration::from_millis(100));
+                if !done.load(Ordering::Relaxed) && start.elapsed() > QUIET_FOR {
+                    eprint!("\rsimulating: {:3.0} %", 100.0 * control.progress());
+                    shown = true;
+                }
             }
-        }
-        if shown {
-            eprint!("\r{:20}\r", "");
-        }
-        worker.join()
-    });
-    result.unwrap_or_else(|panic| std::panic::resume_unwind(panic))
+            if shown {
+                eprint!("\r{:20}\r", "");
+            }
+        });
+        let result = dynamics::simulate(sim, flat, speed, &control);
+        done.store(true, Ordering::Relaxed);
+        watcher.thread().unpark();
+        result
+    })
 }
 
 fn text_report(r: &Report<'_>, out: &mut dyn Write) -> std::io::Result<()> {
