@@ -295,7 +295,7 @@ fn a_reconstructed_surface_runs() {
     let model = simulate(&[]);
     let (a, b) = (number(&v, "p1_kn"), number(&model, "p1_kn"));
     // The measured flat is the model's, up to noise and the pipeline's baseline and windows.
-    assert!((a - b).abs() < 0.15 * b, "reconstructed {a} kN, model {b} kN");
+    assert!((a - b).abs() < 0.03 * b, "reconstructed {a} kN, model {b} kN");
 }
 
 #[test]
