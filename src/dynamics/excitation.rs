@@ -52,8 +52,10 @@ impl FlatInput {
     }
 }
 
-/// Sampling step of the input table, m.
-const STEP: f64 = 2e-5;
+/// Sampling step of the input table, m: far below the distance rolled in one time step at any speed of
+/// interest (0.55 mm at 100 km/h and 2e-5 s); the linear interpolation error on the wheel's own curvature
+/// is step²/(8R) ≈ 1 nm.
+const STEP: f64 = 5e-5;
 
 /// e(s) tabulated on a uniform grid; zero outside it.
 #[derive(Debug, Clone)]
@@ -118,7 +120,8 @@ impl Excitation {
     #[inline]
     pub fn at(&self, s: f64) -> f64 {
         let u = (s - self.start) / self.step;
-        if !(u >= 0.0) {
+        // NaN fails this test too.
+        if u.is_nan() || u < 0.0 {
             return 0.0;
         }
         let i = u as usize;
@@ -189,8 +192,8 @@ mod tests {
             let (got, want) = (e.at(s), reference.value(s));
             assert!((got - want).abs() < 0.02 * d, "s = {s}: {got} against {want}");
         }
-        // Pivoting on the corners: the centre falls by a quarter of the flat's depth (the parabolic chord).
-        assert!((e.depth() / (0.25 * d) - 1.0).abs() < 0.02, "{}", e.depth());
+        // With the chord flat on the rail the centre stands R − d above it: the drop is the depth.
+        assert!((e.depth() / d - 1.0).abs() < 0.01, "{}", e.depth());
         // 2α = l/R for a chord of length l.
         let l = (8.0 * r * d).sqrt();
         assert!(
@@ -251,8 +254,9 @@ mod tests {
         );
         for i in -40..=40 {
             let s = i as f64 * 2.5e-3;
+            // They differ only by where the contact sits on a sloping profile, of order R·e'²/2 (e' ≤ 1.6e-3).
             assert!(
-                (t.at(s) - rd.at(s)).abs() < 1e-3 * 1e-4,
+                (t.at(s) - rd.at(s)).abs() < 0.46 * 1.6e-3f64.powi(2) / 2.0 * 1.05,
                 "s = {s}: {} against {}",
                 t.at(s),
                 rd.at(s)

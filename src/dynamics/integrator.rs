@@ -157,7 +157,7 @@ mod tests {
 
     #[test]
     fn oscillator_follows_its_exact_solution_with_second_order_error() {
-        let (omega, zeta) = (2.0 * std::f64::consts::PI * 10.0, 0.05);
+        let (omega, zeta): (f64, f64) = (2.0 * std::f64::consts::PI * 10.0, 0.05);
         let exact = |t: f64| {
             let wd = omega * (1.0 - zeta * zeta).sqrt();
             (-zeta * omega * t).exp() * ((wd * t).cos() + zeta * omega / wd * (wd * t).sin())
@@ -183,6 +183,10 @@ mod tests {
             "stable below the limit"
         );
         let above = run(omega, 0.0, 1.02 * limit / omega, 2.0);
-        assert!(!(above.x[0].abs() < 1e3), "grows above the limit: {}", above.x[0]);
+        assert!(
+            above.x[0].is_nan() || above.x[0].abs() >= 1e3,
+            "grows above the limit: {}",
+            above.x[0]
+        );
     }
 }

@@ -17,6 +17,7 @@
 pub mod excitation;
 pub mod hertz;
 pub mod integrator;
+pub mod kernels;
 pub mod model;
 pub mod params;
 pub mod rail;

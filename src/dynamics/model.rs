@@ -5,6 +5,7 @@
 use super::excitation::Excitation;
 use super::hertz;
 use super::integrator::System;
+use super::kernels::{Kernels, dot2};
 use super::params::{BeamTheory, SpringDamper, TrackParams};
 use super::rail::RailModes;
 use super::vehicle::{Element, Vehicle};
@@ -59,6 +60,11 @@ pub struct Model {
     maxwell: Vec<(usize, f64, f64, f64)>,
     wheel_shapes: Vec<f64>,
     modal_force: Vec<f64>,
+    support_u: Vec<f64>,
+    support_ud: Vec<f64>,
+    /// Force of each support on the rail (down +), for Sᵀ·f.
+    support_load: Vec<f64>,
+    kernels: Kernels,
     /// Outputs of the last force evaluation.
     pub wheel_force: Vec<f64>,
     pub wheel_rail_displacement: Vec<f64>,
@@ -164,6 +170,10 @@ impl Model {
             maxwell,
             wheel_shapes: vec![0.0; wheels * n],
             modal_force: vec![0.0; n],
+            support_u: vec![0.0; count],
+            support_ud: vec![0.0; count],
+            support_load: vec![0.0; count],
+            kernels: Kernels::detect(),
             wheel_force: vec![0.0; wheels],
             wheel_rail_displacement: vec![0.0; wheels],
             flat_input: 0.0,
@@ -183,6 +193,28 @@ impl Model {
             .map_or(0.0, |f| f.excitation.at(f.s0 + self.speed * t))
     }
 
+    /// sin(λ_k x_w) of every wheel at time t. The Chebyshev recurrence of all wheels runs side by side:
+    /// each wheel's chain is a sequence of dependent multiply–adds, and interleaving them hides that latency.
+    fn update_wheel_shapes(&mut self, t: f64) {
+        const MAX_WHEELS: usize = 8;
+        let n = self.rail.modes();
+        let wheels = self.vehicle.wheels.len();
+        debug_assert!(wheels <= MAX_WHEELS);
+        let (mut prev, mut cur, mut two_c) = ([0.0; MAX_WHEELS], [0.0; MAX_WHEELS], [0.0; MAX_WHEELS]);
+        for w in 0..wheels {
+            let theta = std::f64::consts::PI * self.wheel_x(w, t) / self.rail.length;
+            let (s, c) = theta.sin_cos();
+            (cur[w], two_c[w]) = (s, 2.0 * c);
+        }
+        for k in 0..n {
+            for w in 0..wheels {
+                self.wheel_shapes[w * n + k] = cur[w];
+                let next = two_c[w] * cur[w] - prev[w];
+                (prev[w], cur[w]) = (cur[w], next);
+            }
+        }
+    }
+
     /// The Maxwell dampers' forces (their internal state), N.
     pub fn maxwell_forces(&self) -> impl Iterator<Item = f64> + '_ {
         self.maxwell.iter().map(|m| m.1)
@@ -194,30 +226,6 @@ pub fn support_positions(track: &TrackParams) -> Vec<f64> {
     let count = (track.length / track.support_spacing).floor().max(1.0) as usize;
     let first = 0.5 * (track.length - (count - 1) as f64 * track.support_spacing);
     (0..count).map(|i| first + i as f64 * track.support_spacing).collect()
-}
-
-/// Two dot products of `row` with `q` and `qd` in one pass. Four independent accumulators per sum let
-/// the compiler use SIMD lanes (a single accumulator fixes the order of the additions and cannot).
-#[inline]
-fn dot2(row: &[f64], q: &[f64], qd: &[f64]) -> (f64, f64) {
-    let (mut u, mut ud) = ([0.0; 4], [0.0; 4]);
-    let chunks = row.len() / 4 * 4;
-    for ((r, a), b) in row[..chunks]
-        .chunks_exact(4)
-        .zip(q[..chunks].chunks_exact(4))
-        .zip(qd[..chunks].chunks_exact(4))
-    {
-        for l in 0..4 {
-            u[l] += r[l] * a[l];
-            ud[l] += r[l] * b[l];
-        }
-    }
-    let mut tail = ((u[0] + u[1]) + (u[2] + u[3]), (ud[0] + ud[1]) + (ud[2] + ud[3]));
-    for i in chunks..row.len() {
-        tail.0 += row[i] * q[i];
-        tail.1 += row[i] * qd[i];
-    }
-    tail
 }
 
 #[inline]
@@ -252,10 +260,7 @@ impl System for Model {
             c.upper.apply(-force, a);
             c.lower.apply(force, a);
         }
-        for w in 0..self.vehicle.wheels.len() {
-            let xw = self.wheel_x(w, t);
-            self.rail.shapes_into(xw, &mut self.wheel_shapes[w * n..(w + 1) * n]);
-        }
+        self.update_wheel_shapes(t);
         self.flat_input = self.flat_input_at(t);
         let (kp, cp) = (self.pad.stiffness, self.pad.damping);
         let nl = self.layout.layers;
@@ -266,15 +271,22 @@ impl System for Model {
             let q_force = &mut self.modal_force;
             q_force.fill(0.0);
             let sb = self.layout.supports[r];
-            for (i, row) in self.support_shapes.chunks_exact(n).enumerate() {
-                let (u, ud) = dot2(row, q, qd);
+            self.kernels.rows_dot2(
+                &self.support_shapes,
+                n,
+                q,
+                qd,
+                &mut self.support_u,
+                &mut self.support_ud,
+            );
+            for i in 0..self.support_x.len() {
                 let base = sb + i * nl;
                 let (z1, z1d) = if nl > 0 { (x[base], v[base]) } else { (0.0, 0.0) };
-                let pad = kp * (u - z1) + cp * (ud - z1d);
+                let pad = kp * (self.support_u[i] - z1) + cp * (self.support_ud[i] - z1d);
                 if (r, i) == self.watched_support {
                     self.pad_force = pad;
                 }
-                axpy(q_force, -pad, row);
+                self.support_load[i] = -pad;
                 let mut above = pad;
                 for (l, &(_, k, c)) in self.layers.iter().enumerate() {
                     let j = base + l;
@@ -284,6 +296,8 @@ impl System for Model {
                     above = below;
                 }
             }
+            self.kernels
+                .rows_combine(&self.support_shapes, n, &self.support_load, q_force);
             for (w, wheel) in self.vehicle.wheels.iter().enumerate() {
                 if wheel.side.index() != r {
                     continue;

@@ -371,21 +371,16 @@ impl Default for SolverParams {
 }
 
 /// Where the flat's impact lands relative to the rail supports.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "kebab-case", tag = "at")]
 pub enum ImpactPosition {
     /// Above a support.
     Support,
     /// Half-way between two supports.
+    #[default]
     Midspan,
     /// A fraction of the span after a support (0 support, 0.5 mid-span).
     Fraction { fraction: f64 },
-}
-
-impl Default for ImpactPosition {
-    fn default() -> Self {
-        ImpactPosition::Midspan
-    }
 }
 
 impl ImpactPosition {

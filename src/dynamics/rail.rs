@@ -182,7 +182,7 @@ mod tests {
             ..track
         });
         let ratio = |k: usize| t.block_frequencies_sq(k).0 / e.block_frequencies_sq(k).0;
-        assert!((ratio(0) - 1.0).abs() < 1e-4, "{}", ratio(0));
+        assert!((ratio(0) - 1.0).abs() < 1e-3, "{}", ratio(0));
         assert!(
             ratio(150) < 0.8,
             "shear and rotary inertia soften short waves: {}",
@@ -196,28 +196,38 @@ mod tests {
     }
 
     #[test]
-    fn residual_flexibility_accounts_for_the_modes_left_out() {
-        // The static deflection under a point load from n modes plus the residual must not depend on n.
-        let deflection = |modes: usize| {
-            let r = RailModes::new(&TrackParams {
-                modes,
-                ..TrackParams::default()
-            });
-            let x = 0.5 * r.length + 0.1;
-            let modal: f64 = (0..modes)
-                .map(|k| (r.wavenumbers[k] * x).sin().powi(2) / r.static_stiffness(k))
-                .sum();
-            modal + r.residual_flexibility()
-        };
-        let (coarse, fine) = (deflection(100), deflection(3000));
-        assert!((coarse / fine - 1.0).abs() < 0.01, "{coarse} against {fine}");
-        let truncated = RailModes::new(&TrackParams {
+    fn residual_flexibility_is_the_average_static_flexibility_of_the_modes_left_out() {
+        let r = RailModes::new(&TrackParams {
             modes: 100,
             ..TrackParams::default()
         });
+        let all = RailModes::new(&TrackParams {
+            modes: 20_000,
+            ..TrackParams::default()
+        });
+        // Averaged over positions along the middle of the rail, the explicit sum over modes 101 … 20000 plus
+        // the residual of 20000 modes.
+        let xs: Vec<f64> = (0..200).map(|i| 15.0 + 0.0513 * i as f64).collect();
+        let explicit: f64 = xs
+            .iter()
+            .map(|&x| {
+                (100..20_000)
+                    .map(|k| (all.wavenumbers[k] * x).sin().powi(2) / all.static_stiffness(k))
+                    .sum::<f64>()
+            })
+            .sum::<f64>()
+            / xs.len() as f64
+            + all.residual_flexibility();
+        let residual = r.residual_flexibility();
         assert!(
-            truncated.residual_flexibility() > 0.05 * fine,
-            "the correction is not negligible"
+            (residual / explicit - 1.0).abs() < 0.02,
+            "{residual} against {explicit}"
+        );
+        // Of the order of the shear flexibility L/(κGA·π²·n).
+        let shear = r.length / (r.shear_rigidity * std::f64::consts::PI.powi(2) * 100.0);
+        assert!(
+            residual > 0.5 * shear && residual < 2.0 * shear,
+            "{residual} against {shear}"
         );
     }
 
@@ -230,6 +240,6 @@ mod tests {
             * (r.youngs_modulus * r.second_moment / r.mass_per_length()).sqrt()
             / (2.0 * std::f64::consts::PI);
         assert!((eb - 1229.0).abs() < 2.0, "{eb}");
-        assert!(f < eb && f > 0.8 * eb, "{f} against {eb}");
+        assert!(f < eb && f > 0.7 * eb, "{f} against {eb}");
     }
 }

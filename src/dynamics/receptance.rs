@@ -181,6 +181,13 @@ fn refine_peak(f: &[f64], m: &[f64], i: usize) -> f64 {
 /// receptance at the P2 frequency sqrt(K_t/(M_u + M_t))/(2π) (one fixed-point pass from M_t = 0).
 pub fn equivalent_track(track: &TrackParams, x: f64, flexibility: f64, unsprung_mass: f64) -> (f64, f64, f64) {
     let kt = 1.0 / flexibility;
+    // The P2 frequency (tens of Hz) has rail wavelengths of metres: modes down to half a support span
+    // describe it, and the static correction carries the rest.
+    let modes = track
+        .modes
+        .min((2.0 * track.length / track.support_spacing).ceil() as usize)
+        .max(1);
+    let track = &TrackParams { modes, ..track.clone() };
     let mut mt = 0.0;
     let mut ct = 0.0;
     for _ in 0..2 {

@@ -103,7 +103,7 @@ pub fn equilibrium(model: &Model, column_stiffness: f64) -> Result<Equilibrium, 
             }
             let pw = p[w].max(1e-3);
             res[nv + w] =
-                wheel.point.eval(xv.as_slice()) - (&compliance.row(w) * &p)[0] - hertz::compression(pw, g) - e[w];
+                wheel.point.eval(xv.as_slice()) - (compliance.row(w) * &p)[0] - hertz::compression(pw, g) - e[w];
             for b in 0..nw {
                 jac[(nv + w, nv + b)] = -compliance[(w, b)];
             }

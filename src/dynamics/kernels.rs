@@ -1,0 +1,130 @@
+//! The two products that cost most of a step: the rail's displacement and velocity at every support
+//! (S·q and S·q̇) and the supports' forces back into the modes (Sᵀ·f), with S the support-by-mode matrix of
+//! mode shapes. The same code is compiled twice, portably and for AVX2; the AVX2 copy is chosen at run time
+//! when the processor has it. Both perform the same additions in the same order (four accumulators per
+//! sum, no fused multiply–add), so they give bit-identical results.
+
+/// The kernels this processor runs.
+#[derive(Debug, Clone, Copy)]
+pub struct Kernels {
+    avx2: bool,
+}
+
+impl Default for Kernels {
+    fn default() -> Self {
+        Self::detect()
+    }
+}
+
+impl Kernels {
+    pub fn detect() -> Self {
+        #[cfg(target_arch = "x86_64")]
+        let avx2 = std::arch::is_x86_feature_detected!("avx2");
+        #[cfg(not(target_arch = "x86_64"))]
+        let avx2 = false;
+        Self { avx2 }
+    }
+
+    /// The portable kernels, whatever the processor offers (for comparisons).
+    pub fn portable() -> Self {
+        Self { avx2: false }
+    }
+
+    /// u_i = S_i·q and ud_i = S_i·qd for every row S_i (length n) of `rows`.
+    pub fn rows_dot2(&self, rows: &[f64], n: usize, q: &[f64], qd: &[f64], u: &mut [f64], ud: &mut [f64]) {
+        #[cfg(target_arch = "x86_64")]
+        if self.avx2 {
+            // SAFETY: only reached when the processor reported AVX2.
+            return unsafe { rows_dot2_avx2(rows, n, q, qd, u, ud) };
+        }
+        rows_dot2_body(rows, n, q, qd, u, ud)
+    }
+
+    /// out += Σ_i c_i·S_i over the rows S_i (length n) of `rows`.
+    pub fn rows_combine(&self, rows: &[f64], n: usize, c: &[f64], out: &mut [f64]) {
+        #[cfg(target_arch = "x86_64")]
+        if self.avx2 {
+            // SAFETY: only reached when the processor reported AVX2.
+            return unsafe { rows_combine_avx2(rows, n, c, out) };
+        }
+        rows_combine_body(rows, n, c, out)
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn rows_dot2_avx2(rows: &[f64], n: usize, q: &[f64], qd: &[f64], u: &mut [f64], ud: &mut [f64]) {
+    rows_dot2_body(rows, n, q, qd, u, ud)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn rows_combine_avx2(rows: &[f64], n: usize, c: &[f64], out: &mut [f64]) {
+    rows_combine_body(rows, n, c, out)
+}
+
+#[inline(always)]
+fn rows_dot2_body(rows: &[f64], n: usize, q: &[f64], qd: &[f64], u: &mut [f64], ud: &mut [f64]) {
+    for ((row, ui), udi) in rows.chunks_exact(n).zip(u.iter_mut()).zip(ud.iter_mut()) {
+        (*ui, *udi) = dot2(row, q, qd);
+    }
+}
+
+#[inline(always)]
+fn rows_combine_body(rows: &[f64], n: usize, c: &[f64], out: &mut [f64]) {
+    for (row, &ci) in rows.chunks_exact(n).zip(c) {
+        for (o, &s) in out.iter_mut().zip(row) {
+            *o += ci * s;
+        }
+    }
+}
+
+/// Two dot products of `row` with `q` and `qd` in one pass. Four independent accumulators per sum let
+/// the compiler use SIMD lanes (a single accumulator fixes the order of the additions and cannot).
+#[inline(always)]
+pub fn dot2(row: &[f64], q: &[f64], qd: &[f64]) -> (f64, f64) {
+    let (mut u, mut ud) = ([0.0; 4], [0.0; 4]);
+    let chunks = row.len() / 4 * 4;
+    for ((r, a), b) in row[..chunks]
+        .chunks_exact(4)
+        .zip(q[..chunks].chunks_exact(4))
+        .zip(qd[..chunks].chunks_exact(4))
+    {
+        for l in 0..4 {
+            u[l] += r[l] * a[l];
+            ud[l] += r[l] * b[l];
+        }
+    }
+    let mut sums = ((u[0] + u[1]) + (u[2] + u[3]), (ud[0] + ud[1]) + (ud[2] + ud[3]));
+    for i in chunks..row.len() {
+        sums.0 += row[i] * q[i];
+        sums.1 += row[i] * qd[i];
+    }
+    sums
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dispatched_and_portable_kernels_agree_bit_for_bit() {
+        let (rows, n) = (7, 203);
+        let s: Vec<f64> = (0..rows * n)
+            .map(|i| ((i * 7919) % 1000) as f64 / 999.0 - 0.5)
+            .collect();
+        let q: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
+        let qd: Vec<f64> = (0..n).map(|i| (i as f64 * 0.11).cos()).collect();
+        let run = |k: Kernels| {
+            let (mut u, mut ud, mut out) = (vec![0.0; rows], vec![0.0; rows], vec![0.0; n]);
+            k.rows_dot2(&s, n, &q, &qd, &mut u, &mut ud);
+            k.rows_combine(&s, n, &u, &mut out);
+            (u, ud, out)
+        };
+        let (a, b) = (run(Kernels::detect()), run(Kernels::portable()));
+        assert_eq!(a, b);
+        // Against a plain sum.
+        let direct: f64 = (0..n).map(|k| s[k] * q[k]).sum();
+        assert!((a.0[0] - direct).abs() < 1e-12);
+    }
+}
