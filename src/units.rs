@@ -43,10 +43,11 @@ pub fn s_to_us(s: f64) -> f64 {
 
 /// Microseconds to seconds.
 pub fn us_to_s(us: f64) -> f64 {
-    us * 1e-6
+    // Division keeps round values exact (20 µs is 2e-5 s, not 1.9999999999999998e-5).
+    us / 1e6
 }
 
 /// Milliseconds to seconds.
 pub fn ms_to_s(ms: f64) -> f64 {
-    ms * 1e-3
+    ms / 1e3
 }

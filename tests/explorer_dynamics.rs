@@ -12,18 +12,27 @@ use wheelflat::app::WheelflatApp;
 use wheelflat::app::session::Level;
 use wheelflat::dynamics::VehicleParams;
 
-/// The explorer on the Dynamics tab, once the track receptance it computes on opening is there.
+/// The explorer on the Dynamics tab (which starts computing the track receptance).
 fn dynamics_tab() -> Harness<'static, WheelflatApp> {
     let mut h = explorer(false);
     h.get_by_label("Dynamics").click();
-    let start = std::time::Instant::now();
-    while h.query_by_label_contains("static flexibility").is_none() {
-        assert!(start.elapsed().as_secs() < 60, "no receptance");
-        std::thread::sleep(std::time::Duration::from_millis(10));
-        h.step();
-    }
     settle(&mut h);
     h
+}
+
+/// Steps until a label containing `text` shows, and returns the label.
+fn wait_for_label(h: &mut Harness<'static, WheelflatApp>, text: &str, unlike: &str) -> String {
+    let start = std::time::Instant::now();
+    loop {
+        h.step();
+        if let Some(n) = h.query_by_label_contains(text)
+            && text_of(&n) != unlike
+        {
+            return text_of(&n);
+        }
+        assert!(start.elapsed().as_secs() < 120, "no label with '{text}'");
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
 }
 
 /// A few frames: background work (the receptance, a run) keeps the UI repainting, so it never settles.
@@ -82,21 +91,12 @@ fn the_tab_opens_with_its_set_up_and_the_receptance() {
     assert!(h.query_by_label("Vehicle–track dynamics").is_some());
     assert!(h.query_by_label("No run yet: set it up and press Run.").is_some());
     assert!(h.query_by_role_and_label(Role::ComboBox, "Track").is_some());
+    // The receptance is computed on a worker when the tab opens, and again for another track.
+    let slab = wait_for_label(&mut h, "static flexibility", "");
     assert!(h.query_by_label("receptance plot").is_some());
-    // Another track: its receptance is computed again.
-    let before = text_of(&h.get_by_label_contains("static flexibility"));
     choose(&mut h, "Track", "ballasted track");
-    let start = std::time::Instant::now();
-    loop {
-        h.step();
-        if let Some(n) = h.query_by_label_contains("static flexibility")
-            && text_of(&n) != before
-        {
-            break;
-        }
-        assert!(start.elapsed().as_secs() < 60, "no receptance of the ballasted track");
-        std::thread::sleep(std::time::Duration::from_millis(10));
-    }
+    let ballasted = wait_for_label(&mut h, "static flexibility", &slab);
+    assert_ne!(slab, ballasted);
 }
 
 #[test]

@@ -3,6 +3,7 @@
 //! scrub; the plots' cursor follows the animation time.
 
 use super::Finished;
+use crate::dynamics::model::support_positions;
 use crate::units::{n_to_kn, s_to_ms};
 use egui::{Align2, Color32, FontId, Pos2, Rect, Sense, Shape, Stroke, pos2, vec2};
 use std::f64::consts::PI;
@@ -127,13 +128,12 @@ impl Animation {
             .collect();
         let rail_color = visuals.weak_text_color();
         painter.add(Shape::line(rail, Stroke::new(3.0, rail_color)));
-        // Distance marks every 0.1 m, so that the rolling shows.
-        let first = ((x_now - f64::from(scene.width()) / ppm) / 0.1).floor() as i64;
-        for k in first..first + (f64::from(2.0 * scene.width()) / ppm / 0.1) as i64 {
-            let x = screen_x(k as f64 * 0.1);
-            if scene.x_range().contains(x) {
-                painter.line_segment([pos2(x, rail_y + 4.0), pos2(x, rail_y + 10.0)], Stroke::new(1.0, rail_color));
-            }
+        // The rail supports (pads on their sleepers or slab), where the run has them.
+        let half_view = f64::from(scene.width()) / ppm;
+        for xs in support_positions(track).into_iter().filter(|xs| (xs - x_now).abs() < half_view) {
+            let x = screen_x(xs);
+            let block = Rect::from_center_size(pos2(x, rail_y + 12.0), vec2(18.0, 10.0));
+            painter.rect_filled(block, 2.0, rail_color.gamma_multiply(0.6));
         }
 
         // The wheel centre's path: the whole run faint, the part travelled strong.

@@ -208,7 +208,7 @@ pub fn show(ui: &mut egui::Ui, id: &str, figure: &Figure, cursor_ms: Option<f64>
         .show(ui, |plot_ui| {
             plotting::draw(plot_ui, figure);
             if let Some(t) = cursor_ms {
-                plot_ui.vline(VLine::new("cursor", t).color(Color32::GRAY).width(1.5));
+                plot_ui.vline(VLine::new("cursor", t).color(Color32::from_rgb(230, 180, 30)).width(2.0));
             }
             plot_ui.pointer_coordinate()
         });
@@ -220,6 +220,66 @@ pub fn show(ui: &mut egui::Ui, id: &str, figure: &Figure, cursor_ms: Option<f64>
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::dynamics::{Histories, RunOutput, RunSummary, Simulation};
+    use std::sync::Arc;
+
+    /// A one-wheelset run of 8 samples 1 ms apart whose flat wheel (right) leaves the rail twice.
+    fn run() -> Finished {
+        let time: Vec<f64> = (0..8).map(|i| i as f64 * 1e-3).collect();
+        let flat = vec![70e3, 0.0, 0.0, 250e3, 60e3, 0.0, 80e3, 70e3];
+        let summary = RunSummary {
+            p1: 250e3,
+            p1_time: 3e-3,
+            min_force: 0.0,
+            contact_loss: 3e-3,
+            static_load: 70e3,
+            p2: 90e3,
+            p2_jenkins: Some(95e3),
+            dip_angle: 0.05,
+            dofs: 10,
+            steps: 8,
+            dt: 1e-3,
+            dt_limit: 2e-3,
+            simulated: 8e-3,
+            wall: 0.01,
+        };
+        let histories = Histories {
+            wheel_force: vec![vec![70e3; 8], flat],
+            time,
+            ..Default::default()
+        };
+        let mut sim = Simulation::default();
+        sim.vehicle.kind = crate::dynamics::VehicleKind::SingleWheelset;
+        Finished {
+            sim,
+            description: "test".into(),
+            output: Arc::new(RunOutput { summary, histories }),
+            tread: vec![0.0; 8],
+            tread_depth: 0.0,
+        }
+    }
+
+    #[test]
+    fn force_figure_marks_p1_and_shades_the_contact_loss_it_reports() {
+        let figure = force_figure(&run());
+        let by_name = |start: &str| figure.series.iter().find(|s| s.name.starts_with(start)).unwrap();
+        assert_eq!(by_name("P1").points, vec![[3.0, 250.0]]);
+        assert_eq!(by_name("wheelset 1 right (flat)").points.len(), 8);
+        assert_eq!(by_name("wheelset 1 left").kind, SeriesKind::Dashed);
+        let band = by_name("contact loss");
+        let SeriesKind::Band { upper } = &band.kind else {
+            panic!("contact loss is not a band")
+        };
+        // The shaded widths add up to the summary's contact loss (in ms).
+        let shaded: f64 = band
+            .points
+            .chunks(4)
+            .zip(upper.chunks(4))
+            .inspect(|(_, u)| assert!(u[1] >= 250.0 && u[0] == 0.0))
+            .map(|(p, _)| p[2][0] - p[0][0])
+            .sum();
+        assert!((shaded - 3.0).abs() < 1e-9, "{shaded} ms shaded");
+    }
 
     #[test]
     fn contact_loss_intervals_span_the_zero_force_samples() {
