@@ -13,17 +13,14 @@ pub fn m_to_mm(m: f64) -> f64 {
     m / M_PER_MM
 }
 
-/// Metres per second per kilometre per hour.
-pub const MS_PER_KMH: f64 = 1.0 / 3.6;
-
 /// Kilometres per hour to metres per second.
-pub fn kmh_to_ms(kmh: f64) -> f64 {
-    kmh * MS_PER_KMH
+pub const fn kmh_to_mps(kmh: f64) -> f64 {
+    kmh / 3.6
 }
 
 /// Metres per second to kilometres per hour.
-pub fn ms_to_kmh(ms: f64) -> f64 {
-    ms / MS_PER_KMH
+pub const fn mps_to_kmh(mps: f64) -> f64 {
+    mps * 3.6
 }
 
 /// Newtons to kilonewtons.
@@ -34,6 +31,11 @@ pub fn n_to_kn(n: f64) -> f64 {
 /// Seconds to milliseconds.
 pub fn s_to_ms(s: f64) -> f64 {
     s * 1e3
+}
+
+/// Radians to milliradians.
+pub fn rad_to_mrad(rad: f64) -> f64 {
+    rad * 1e3
 }
 
 /// Seconds to microseconds.

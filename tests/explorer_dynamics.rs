@@ -94,7 +94,7 @@ fn the_tab_opens_with_its_set_up_and_the_receptance() {
     // The receptance is computed on a worker when the tab opens, and again for another track.
     let slab = wait_for_label(&mut h, "static flexibility", "");
     assert!(h.query_by_label("receptance plot").is_some());
-    choose(&mut h, "Track", "ballasted track");
+    choose(&mut h, "Track", "ballasted track (built-in)");
     let ballasted = wait_for_label(&mut h, "static flexibility", &slab);
     assert_ne!(slab, ballasted);
 }
@@ -104,7 +104,8 @@ fn a_fast_run_fills_the_results_table() {
     let mut h = dynamics_tab();
     fast_run(&mut h);
     assert!(h.query_by_label("run done").is_some());
-    assert!(h.query_by_label_contains("single wheelset on slab track, 100 km/h").is_some());
+    let title = text_of(&h.get_by_label_contains("single wheelset on "));
+    assert!(title.contains("slab track") && title.contains("100 km/h"), "{title}");
     // The static load shown is the single wheelset's share of the vehicle weight.
     let static_kn = number(&cell(&h, "static load"));
     let expected = VehicleParams::default().static_wheel_load() * 1e-3;

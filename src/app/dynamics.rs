@@ -1,11 +1,10 @@
 //! The dynamics workspace: set up a vehicle–track run (vehicle, track, speed, flat, input mode, impact
 //! position, time step), run it on a worker with progress and cancel, and see its results: the table,
 //! the force and displacement histories, an animation in step with the plots' cursor, and the track's
-//! receptance. Plots export as PNG, SVG or CSV, the histories as a CSV table.
+//! receptance. Plots export as PNG, SVG or CSV, the histories as a run CSV with the run's record.
 
 mod animation;
 mod plots;
-mod run_csv;
 mod setup;
 
 use super::Workspace;
@@ -16,7 +15,9 @@ use crate::dynamics::{
     DynamicsError, FlatInput, FlatSource, Receptance, RunOutput, Simulation, TrackParams, receptance, simulate,
 };
 use crate::io::figure::{Figure, FigureFormat};
-use crate::units::{kmh_to_ms, n_to_kn, s_to_ms, s_to_us};
+use crate::io::run_export::write_run_csv;
+use crate::io::run_record::RunInputs;
+use crate::units::{kmh_to_mps, n_to_kn, s_to_ms, s_to_us};
 use animation::{Animation, sample_at};
 use egui::RichText;
 use setup::Setup;
@@ -34,6 +35,8 @@ const RECEPTANCE_HZ: (f64, f64, usize) = (20.0, 3000.0, 150);
 pub struct Finished {
     pub sim: Simulation,
     pub description: String,
+    /// What the run was made from, for its CSV.
+    pub inputs: Arc<RunInputs>,
     pub output: Arc<RunOutput>,
     /// Radius deviation of the flat's section around the whole tread at equal angles, starting half a
     /// turn before the flat centre, m.
@@ -43,7 +46,13 @@ pub struct Finished {
 }
 
 impl Finished {
-    fn new(sim: Simulation, flat: &FlatInput, description: String, output: RunOutput) -> Self {
+    fn new(started: Started, output: RunOutput) -> Self {
+        let Started {
+            sim,
+            flat,
+            description,
+            inputs,
+        } = started;
         let radius = sim.vehicle.wheel_radius;
         let tread: Vec<f64> = (0..TREAD_SAMPLES)
             .map(|k| {
@@ -59,6 +68,7 @@ impl Finished {
         Self {
             sim,
             description,
+            inputs: Arc::new(inputs),
             output: Arc::new(output),
             tread,
             tread_depth,
@@ -69,6 +79,14 @@ impl Finished {
     pub fn flat_wheel(&self) -> usize {
         2 * self.sim.run.flat_wheelset + self.sim.run.flat_side.index()
     }
+}
+
+/// What a run was started from.
+struct Started {
+    sim: Simulation,
+    flat: FlatInput,
+    description: String,
+    inputs: RunInputs,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -86,7 +104,7 @@ pub struct DynamicsWorkspace {
     setup: Setup,
     run: Task<RunResult>,
     /// What the running computation was started from.
-    pending: Option<(Simulation, FlatInput, String)>,
+    pending: Option<Started>,
     last: Option<Finished>,
     status: Status,
     receptance: Task<Result<Receptance, DynamicsError>>,
@@ -117,11 +135,16 @@ impl DynamicsWorkspace {
     fn start(&mut self, ctx: &egui::Context, session: &Session) {
         let sim = self.setup.simulation();
         let flat = self.setup.flat_input(&session.model.surface);
-        let speed = kmh_to_ms(self.setup.speed_kmh);
+        let speed = kmh_to_mps(self.setup.speed_kmh);
         let (s, f) = (sim.clone(), flat.clone());
         self.run
             .start_controlled(ctx, move |control| simulate(&s, &f, speed, control));
-        self.pending = Some((sim, flat, self.setup.describe()));
+        self.pending = Some(Started {
+            inputs: self.setup.record(&session.params, &sim),
+            sim,
+            flat,
+            description: self.setup.describe(),
+        });
         self.status = Status::Running;
     }
 
@@ -138,8 +161,8 @@ impl DynamicsWorkspace {
                     s.wall
                 );
                 session.inform(Level::Info, text);
-                if let Some((sim, flat, description)) = pending {
-                    self.last = Some(Finished::new(sim, &flat, description, output));
+                if let Some(started) = pending {
+                    self.last = Some(Finished::new(started, output));
                 }
                 self.animation.reset();
                 self.status = Status::Done;
@@ -267,15 +290,15 @@ impl DynamicsWorkspace {
         }
     }
 
-    fn export_histories(session: &mut Session, output: Arc<RunOutput>) {
+    fn export_histories(session: &mut Session, run: &Finished) {
         let path = PathBuf::from(&session.settings.export_path);
         if FigureFormat::from_path(&path) != Some(FigureFormat::Csv) {
             let text = format!("run data is written as CSV: {} does not end in .csv", path.display());
             return session.inform(Level::Error, text);
         }
+        let (inputs, output) = (run.inputs.clone(), run.output.clone());
         session.jobs.spawn("export run", move || {
-            let text = run_csv::histories_csv(&output.histories);
-            match crate::io::write_atomic(&path, |w| w.write_all(text.as_bytes())) {
+            match write_run_csv(&path, &inputs, &output.histories) {
                 Ok(()) => Outcome::Wrote(path),
                 Err(e) => Outcome::Failed(e.to_string()),
             }
@@ -323,10 +346,10 @@ impl DynamicsWorkspace {
             Self::export_buttons(ui, session, "displacement plot", || displacement);
             if ui
                 .button("Export run data")
-                .on_hover_text("Every time history as one CSV table (SI units) to the export file")
+                .on_hover_text("Every time history as one CSV table, with the run's inputs on top, to the export file")
                 .clicked()
             {
-                Self::export_histories(session, run.output.clone());
+                Self::export_histories(session, run);
             }
             ui.label(RichText::new(format!("export file: {}", session.settings.export_path)).small());
         });
@@ -364,6 +387,7 @@ impl Workspace for DynamicsWorkspace {
     }
 
     fn ui(&mut self, ui: &mut egui::Ui, session: &mut Session) {
+        self.setup.follow(&session.simulation);
         self.poll(session);
         self.update_receptance(ui.ctx());
         if self.run.busy() || self.receptance.busy() {

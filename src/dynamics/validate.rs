@@ -1,126 +1,352 @@
-//! Checks of a run's parameters before anything is built: every message names the field, its value
-//! and what is allowed.
+//! Checks of a run's parameters before anything is built from them: every number finite and inside the
+//! range the model can use. A failure names the field by its path in a preset (`track.pad.stiffness`),
+//! its value and the allowed range with its unit.
 
 use super::DynamicsError;
-use super::params::Simulation;
+use super::params::{
+    ContactParams, HertzCoefficient, ImpactPosition, RailSection, RunParams, Simulation, SolverParams, SpringDamper,
+    TrackParams, VehicleParams,
+};
 
-pub fn positive(parameter: &str, value: f64, allowed: &str) -> Result<(), DynamicsError> {
-    if value > 0.0 && value.is_finite() {
-        Ok(())
-    } else {
-        Err(invalid(parameter, value, allowed))
-    }
+/// What every check returns: `DynamicsError::Invalid` naming the field.
+type Checked = Result<(), DynamicsError>;
+
+/// Most rail modes a run may ask for (each mode is a degree of freedom per rail, two with Timoshenko).
+pub const MAX_MODES: usize = 2000;
+/// The shortest rail, in support spacings.
+pub const MIN_SPANS: f64 = 4.0;
+/// Highest running speed a run accepts, m/s (600 km/h: above any wheel–rail vehicle in service).
+pub const MAX_SPEED: f64 = crate::units::kmh_to_mps(600.0);
+
+/// The whole run description.
+pub fn simulation(sim: &Simulation) -> Checked {
+    vehicle(&sim.vehicle)?;
+    track(&sim.track)?;
+    contact(&sim.contact)?;
+    solver(&sim.solver)?;
+    run(&sim.run, &sim.vehicle)
 }
 
-fn non_negative(parameter: &str, value: f64) -> Result<(), DynamicsError> {
-    if value >= 0.0 && value.is_finite() {
-        Ok(())
-    } else {
-        Err(invalid(parameter, value, "≥ 0 and finite"))
-    }
-}
-
-fn invalid(parameter: &str, value: f64, allowed: &str) -> DynamicsError {
-    DynamicsError::Invalid {
-        parameter: parameter.to_string(),
-        value,
-        allowed: allowed.to_string(),
-    }
-}
-
-pub fn simulation(sim: &Simulation) -> Result<(), DynamicsError> {
-    let v = &sim.vehicle;
-    for (name, value) in [
-        ("vehicle.car_body_mass", v.car_body_mass),
-        ("vehicle.car_body_roll_inertia", v.car_body_roll_inertia),
-        ("vehicle.car_body_pitch_inertia", v.car_body_pitch_inertia),
-        ("vehicle.bogie_mass", v.bogie_mass),
-        ("vehicle.bogie_roll_inertia", v.bogie_roll_inertia),
-        ("vehicle.bogie_pitch_inertia", v.bogie_pitch_inertia),
-        ("vehicle.wheelset_mass", v.wheelset_mass),
-        ("vehicle.wheelset_roll_inertia", v.wheelset_roll_inertia),
-        ("vehicle.wheel_radius", v.wheel_radius),
-        ("vehicle.wheelbase", v.wheelbase),
-        ("vehicle.bogie_centre_distance", v.bogie_centre_distance),
-        ("vehicle.contact_span", v.contact_span),
-        ("vehicle.primary_span", v.primary_span),
-        ("vehicle.secondary_span", v.secondary_span),
-        ("vehicle.primary_stiffness", v.primary_stiffness),
+/// Every field, whatever the kind: the lighter kinds still take their loads from the masses.
+pub fn vehicle(v: &VehicleParams) -> Checked {
+    let p = "vehicle";
+    for (field, value, unit) in [
+        ("car_body_mass", v.car_body_mass, "kg"),
+        ("car_body_roll_inertia", v.car_body_roll_inertia, "kg·m²"),
+        ("car_body_pitch_inertia", v.car_body_pitch_inertia, "kg·m²"),
+        ("bogie_mass", v.bogie_mass, "kg"),
+        ("bogie_roll_inertia", v.bogie_roll_inertia, "kg·m²"),
+        ("bogie_pitch_inertia", v.bogie_pitch_inertia, "kg·m²"),
+        ("wheelset_mass", v.wheelset_mass, "kg"),
+        ("wheelset_roll_inertia", v.wheelset_roll_inertia, "kg·m²"),
+        ("wheel_radius", v.wheel_radius, "m"),
+        ("wheelbase", v.wheelbase, "m"),
+        ("contact_span", v.contact_span, "m"),
+        ("primary_span", v.primary_span, "m"),
+        ("secondary_span", v.secondary_span, "m"),
+        ("primary_stiffness", v.primary_stiffness, "N/m"),
         (
-            "vehicle.primary_damper_series_stiffness",
+            "primary_damper_series_stiffness",
             v.primary_damper_series_stiffness,
+            "N/m",
         ),
-        ("vehicle.secondary_stiffness", v.secondary_stiffness),
+        ("secondary_stiffness", v.secondary_stiffness, "N/m"),
         (
-            "vehicle.secondary_damper_series_stiffness",
+            "secondary_damper_series_stiffness",
             v.secondary_damper_series_stiffness,
+            "N/m",
         ),
+        // A Maxwell element relaxes at k/c: it needs a damper.
+        ("primary_damping", v.primary_damping, "N·s/m"),
+        ("secondary_damping", v.secondary_damping, "N·s/m"),
     ] {
-        positive(name, value, "> 0 and finite")?;
+        check_positive(p, field, value, unit)?;
     }
-    for (name, value) in [
-        ("vehicle.primary_damping", v.primary_damping),
-        ("vehicle.secondary_damping", v.secondary_damping),
-    ] {
-        positive(name, value, "> 0 and finite (a Maxwell damper needs damping)")?;
-    }
-    let t = &sim.track;
-    let r = &t.rail;
-    for (name, value) in [
-        ("track.rail.youngs_modulus", r.youngs_modulus),
-        ("track.rail.shear_modulus", r.shear_modulus),
-        ("track.rail.area", r.area),
-        ("track.rail.second_moment", r.second_moment),
-        ("track.rail.density", r.density),
-        ("track.rail.shear_coefficient", r.shear_coefficient),
-        ("track.support_spacing", t.support_spacing),
-        ("track.length", t.length),
-        ("track.pad.stiffness", t.pad.stiffness),
-    ] {
-        positive(name, value, "> 0 and finite")?;
-    }
-    non_negative("track.pad.damping", t.pad.damping)?;
-    for (i, layer) in t.layers.iter().enumerate() {
-        positive(
-            &format!("track.layers[{i}].mass"),
-            layer.mass,
-            "> 0 (the explicit method needs every node to have mass)",
-        )?;
-        positive(
-            &format!("track.layers[{i}].below.stiffness"),
-            layer.below.stiffness,
-            "> 0 and finite",
-        )?;
-        non_negative(&format!("track.layers[{i}].below.damping"), layer.below.damping)?;
-    }
-    if !(1..=2000).contains(&t.modes) {
-        return Err(invalid("track.modes", t.modes as f64, "1 … 2000"));
-    }
-    if t.length < 4.0 * t.support_spacing {
-        return Err(invalid("track.length", t.length, "at least 4 support spacings"));
-    }
-    if let super::HertzCoefficient::Value { g } = sim.contact.hertz {
-        positive("contact.hertz.g", g, "> 0 and finite (m/N^(2/3))")?;
-    }
-    let s = &sim.solver;
-    positive("solver.dt", s.dt, "> 0 and finite (s)")?;
-    for (name, value) in [("solver.psi", s.psi), ("solver.phi", s.phi)] {
-        if !(0.0..=1.0).contains(&value) {
-            return Err(invalid(name, value, "0 … 1 (1/2 in Zhai's method)"));
-        }
-    }
-    positive(
-        "solver.stability_force_factor",
-        s.stability_force_factor,
-        "> 0 and finite",
-    )?;
-    let run = &sim.run;
-    non_negative("run.approach", run.approach)?;
-    non_negative("run.after_impact", run.after_impact)?;
-    positive("run.p2_cutoff_hz", run.p2_cutoff_hz, "> 0 and finite (Hz)")?;
-    let f = run.impact_at.fraction();
-    if !(0.0..=1.0).contains(&f) {
-        return Err(invalid("run.impact_at.fraction", f, "0 … 1 of the support span"));
+    // The two bogies must not overlap: their inner axles are bogie_centre_distance − wheelbase apart.
+    above(
+        p,
+        "bogie_centre_distance",
+        v.bogie_centre_distance,
+        v.wheelbase,
+        "m (the wheelbase)",
+    )
+}
+
+pub fn rail(prefix: &str, r: &RailSection) -> Checked {
+    check_positive(prefix, "youngs_modulus", r.youngs_modulus, "Pa")?;
+    check_positive(prefix, "shear_modulus", r.shear_modulus, "Pa")?;
+    check_positive(prefix, "area", r.area, "m²")?;
+    check_positive(prefix, "second_moment", r.second_moment, "m⁴")?;
+    check_positive(prefix, "density", r.density, "kg/m³")?;
+    let k = r.shear_coefficient;
+    if !(k.is_finite() && k > 0.0 && k <= 1.0) {
+        return Err(invalid(prefix, "shear_coefficient", k, "(0, 1]".into()));
     }
     Ok(())
+}
+
+pub fn track(t: &TrackParams) -> Checked {
+    let p = "track";
+    rail("track.rail", &t.rail)?;
+    check_positive(p, "support_spacing", t.support_spacing, "m")?;
+    spring_damper("track.pad", &t.pad)?;
+    for (i, layer) in t.layers.iter().enumerate() {
+        let prefix = format!("track.layers[{i}]");
+        check_positive(&prefix, "mass", layer.mass, "kg")?;
+        spring_damper(&format!("{prefix}.below"), &layer.below)?;
+    }
+    // A few spans at least; whether the vehicle and the run fit is checked when the run is placed.
+    let shortest = MIN_SPANS * t.support_spacing;
+    if !(t.length.is_finite() && t.length >= shortest) {
+        let allowed = format!("[{shortest}, ∞) m ({MIN_SPANS} support spacings)");
+        return Err(invalid(p, "length", t.length, allowed));
+    }
+    count(p, "modes", t.modes, 1, MAX_MODES)
+}
+
+/// A spring–damper in the load path: the spring must carry the static load, the damper may be absent.
+fn spring_damper(prefix: &str, s: &SpringDamper) -> Checked {
+    check_positive(prefix, "stiffness", s.stiffness, "N/m")?;
+    non_negative(prefix, "damping", s.damping, "N·s/m")
+}
+
+pub fn contact(c: &ContactParams) -> Checked {
+    match c.hertz {
+        HertzCoefficient::Value { g } => check_positive("contact.hertz", "g", g, "m/N^(2/3)"),
+        HertzCoefficient::Conical | HertzCoefficient::Worn => Ok(()),
+    }
+}
+
+pub fn solver(s: &SolverParams) -> Checked {
+    let p = "solver";
+    check_positive(p, "dt", s.dt, "s")?;
+    unit_interval(p, "psi", s.psi)?;
+    unit_interval(p, "phi", s.phi)?;
+    let f = s.stability_force_factor;
+    if !(f.is_finite() && f >= 1.0) {
+        let allowed = "[1, ∞) (multiples of the static wheel load)".to_string();
+        return Err(invalid(p, "stability_force_factor", f, allowed));
+    }
+    Ok(())
+}
+
+/// The run settings; the flat wheelset must exist on `vehicle`.
+pub fn run(r: &RunParams, vehicle: &VehicleParams) -> Checked {
+    let p = "run";
+    non_negative(p, "approach", r.approach, "m")?;
+    non_negative(p, "after_impact", r.after_impact, "s")?;
+    impact_at(r.impact_at)?;
+    count(p, "flat_wheelset", r.flat_wheelset, 0, vehicle.wheelsets() - 1)?;
+    check_positive(p, "p2_cutoff_hz", r.p2_cutoff_hz, "Hz")?;
+    count(p, "record_every", r.record_every, 1, usize::MAX)
+}
+
+/// Where the impact lands: a fraction of the span in [0, 1).
+pub fn impact_at(at: ImpactPosition) -> Checked {
+    let f = at.fraction();
+    if !(f.is_finite() && (0.0..1.0).contains(&f)) {
+        return Err(invalid(
+            "run.impact_at",
+            "fraction",
+            f,
+            "[0, 1) of the support spacing".into(),
+        ));
+    }
+    Ok(())
+}
+
+/// A running speed, m/s.
+pub fn speed(v: f64) -> Checked {
+    if !(v.is_finite() && v > 0.0 && v <= MAX_SPEED) {
+        return Err(invalid("", "speed", v, format!("(0, {MAX_SPEED}] m/s")));
+    }
+    Ok(())
+}
+
+/// Most points of a receptance curve.
+pub const MAX_BAND_POINTS: usize = 100_000;
+
+/// A frequency band: 0 < from_hz < to_hz, 2 … [`MAX_BAND_POINTS`] points.
+pub fn band(from_hz: f64, to_hz: f64, points: usize) -> Checked {
+    check_positive("", "from_hz", from_hz, "Hz")?;
+    above("", "to_hz", to_hz, from_hz, "Hz (from_hz)")?;
+    count("", "points", points, 2, MAX_BAND_POINTS)
+}
+
+fn invalid(prefix: &str, field: &str, value: f64, allowed: String) -> DynamicsError {
+    let parameter = if prefix.is_empty() {
+        field.to_string()
+    } else {
+        format!("{prefix}.{field}")
+    };
+    DynamicsError::Invalid {
+        parameter,
+        value,
+        allowed,
+    }
+}
+
+/// `value` > 0 and finite, else `parameter = value is outside allowed`.
+pub fn positive(parameter: &str, value: f64, allowed: &str) -> Checked {
+    if value.is_finite() && value > 0.0 {
+        return Ok(());
+    }
+    Err(invalid("", parameter, value, allowed.to_string()))
+}
+
+fn check_positive(prefix: &str, field: &str, value: f64, unit: &str) -> Checked {
+    if value.is_finite() && value > 0.0 {
+        return Ok(());
+    }
+    Err(invalid(prefix, field, value, format!("(0, ∞) {unit}")))
+}
+
+fn non_negative(prefix: &str, field: &str, value: f64, unit: &str) -> Checked {
+    if value.is_finite() && value >= 0.0 {
+        return Ok(());
+    }
+    Err(invalid(prefix, field, value, format!("[0, ∞) {unit}")))
+}
+
+fn above(prefix: &str, field: &str, value: f64, bound: f64, what: &str) -> Checked {
+    if value.is_finite() && value > bound {
+        return Ok(());
+    }
+    Err(invalid(prefix, field, value, format!("({bound}, ∞) {what}")))
+}
+
+fn unit_interval(prefix: &str, field: &str, value: f64) -> Checked {
+    if value.is_finite() && (0.0..=1.0).contains(&value) {
+        return Ok(());
+    }
+    Err(invalid(prefix, field, value, "[0, 1]".into()))
+}
+
+fn count(prefix: &str, field: &str, value: usize, lo: usize, hi: usize) -> Checked {
+    if (lo..=hi).contains(&value) {
+        return Ok(());
+    }
+    let allowed = if hi == usize::MAX {
+        format!("{lo} … ∞")
+    } else {
+        format!("{lo} … {hi}")
+    };
+    Err(invalid(prefix, field, value as f64, allowed))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::params::{SupportLayer, TrackParams, VehicleKind};
+
+    fn message(sim: &Simulation) -> String {
+        simulation(sim).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn shipped_defaults_are_valid() {
+        assert!(simulation(&Simulation::default()).is_ok());
+        let ballasted = Simulation {
+            track: TrackParams::ballasted(),
+            ..Simulation::default()
+        };
+        assert!(simulation(&ballasted).is_ok());
+        for kind in [VehicleKind::SingleWheelset, VehicleKind::UnsprungWheelset] {
+            let mut sim = Simulation::default();
+            sim.vehicle.kind = kind;
+            assert!(simulation(&sim).is_ok(), "{kind:?}");
+        }
+    }
+
+    #[test]
+    fn each_bad_value_is_named_with_its_range() {
+        let mut sim = Simulation::default();
+        sim.vehicle.wheelset_mass = -1.0;
+        assert_eq!(message(&sim), "vehicle.wheelset_mass = -1 is outside (0, ∞) kg");
+
+        let mut sim = Simulation::default();
+        sim.track.pad.stiffness = f64::NAN;
+        assert_eq!(message(&sim), "track.pad.stiffness = NaN is outside (0, ∞) N/m");
+
+        let mut sim = Simulation::default();
+        sim.track.layers[0].below.damping = -3.0;
+        assert_eq!(
+            message(&sim),
+            "track.layers[0].below.damping = -3 is outside [0, ∞) N·s/m"
+        );
+
+        let mut sim = Simulation::default();
+        sim.solver.dt = 0.0;
+        assert_eq!(message(&sim), "solver.dt = 0 is outside (0, ∞) s");
+
+        let mut sim = Simulation::default();
+        sim.track.modes = 0;
+        assert_eq!(message(&sim), format!("track.modes = 0 is outside 1 … {MAX_MODES}"));
+
+        let mut sim = Simulation::default();
+        sim.track.rail.shear_coefficient = 1.5;
+        assert_eq!(message(&sim), "track.rail.shear_coefficient = 1.5 is outside (0, 1]");
+
+        let mut sim = Simulation::default();
+        sim.contact.hertz = HertzCoefficient::Value { g: 0.0 };
+        assert_eq!(message(&sim), "contact.hertz.g = 0 is outside (0, ∞) m/N^(2/3)");
+
+        let mut sim = Simulation::default();
+        sim.run.record_every = 0;
+        assert_eq!(message(&sim), "run.record_every = 0 is outside 1 … ∞");
+
+        let mut sim = Simulation::default();
+        sim.run.impact_at = ImpactPosition::Fraction { fraction: 1.0 };
+        assert!(message(&sim).starts_with("run.impact_at.fraction = 1 is outside [0, 1)"));
+
+        let mut sim = Simulation::default();
+        sim.vehicle.bogie_centre_distance = 2.0;
+        assert!(message(&sim).contains("vehicle.bogie_centre_distance = 2 is outside (2.5, ∞) m"));
+    }
+
+    #[test]
+    fn the_flat_wheelset_must_exist() {
+        let mut sim = Simulation::default();
+        sim.run.flat_wheelset = 3;
+        assert!(simulation(&sim).is_ok());
+        sim.run.flat_wheelset = 4;
+        assert_eq!(message(&sim), "run.flat_wheelset = 4 is outside 0 … 3");
+        sim.vehicle.kind = VehicleKind::SingleWheelset;
+        sim.run.flat_wheelset = 1;
+        assert_eq!(message(&sim), "run.flat_wheelset = 1 is outside 0 … 0");
+    }
+
+    #[test]
+    fn maxwell_dampers_need_damping() {
+        let mut sim = Simulation::default();
+        sim.vehicle.secondary_damping = 0.0;
+        assert_eq!(message(&sim), "vehicle.secondary_damping = 0 is outside (0, ∞) N·s/m");
+    }
+
+    #[test]
+    fn layers_and_length() {
+        let mut sim = Simulation::default();
+        sim.track.layers.push(SupportLayer {
+            name: "subgrade".into(),
+            mass: 0.0,
+            below: SpringDamper {
+                stiffness: 1e8,
+                damping: 0.0,
+            },
+        });
+        assert_eq!(message(&sim), "track.layers[1].mass = 0 is outside (0, ∞) kg");
+        let mut sim = Simulation::default();
+        sim.track.length = 1.0;
+        assert_eq!(
+            message(&sim),
+            "track.length = 1 is outside [2.6, ∞) m (4 support spacings)"
+        );
+        assert!(speed(f64::NAN).is_err() && speed(0.0).is_err() && speed(50.0).is_ok());
+        assert!(band(10.0, 2000.0, 2).is_ok());
+        assert_eq!(
+            band(10.0, 5.0, 100).unwrap_err().to_string(),
+            "to_hz = 5 is outside (10, ∞) Hz (from_hz)"
+        );
+        assert!(band(f64::NAN, 5.0, 100).is_err() && band(1.0, 5.0, 1).is_err());
+    }
 }

@@ -1,11 +1,15 @@
-//! Files: atomic writes, presets, figure exports (CSV, PNG, SVG) and mesh exports (STL, OBJ).
+//! Files: atomic writes, presets, figure exports (CSV, PNG, SVG), mesh exports (STL, OBJ), depth maps
+//! and run records.
 
 pub mod atomic;
 pub mod figure;
 pub mod mesh_export;
 pub mod preset;
 pub mod roughness;
+pub mod run_export;
+pub mod run_record;
 pub mod surface_export;
+pub mod surface_import;
 
 pub use atomic::{WriteError, write_atomic};
 pub use mesh_export::{MeshFormat, export_mesh};

@@ -1,34 +1,22 @@
 //! What a run is set up from: vehicle, track, speed, flat source, input mode, impact position and the
-//! solver's step, and how they become the engine's [`Simulation`] and [`FlatInput`].
+//! solver's step, on top of the session's dynamics (from the last preset loaded), and how they become
+//! the engine's [`Simulation`] and [`FlatInput`] and the run's record.
 
 use crate::dynamics::{FlatInput, FlatSource, ImpactPosition, InputMode, Simulation, TrackParams, VehicleKind};
-use crate::geometry::FlatSurface;
 use crate::geometry::baselines::{Baseline, MODEL_NAMES};
+use crate::geometry::{FlatParams, FlatSurface};
+use crate::io::preset::Preset;
+use crate::io::run_record::{FlatRecord, RunInputs};
 use crate::units::{m_to_mm, mm_to_m, ms_to_s, s_to_ms, s_to_us, us_to_s};
 use egui::DragValue;
 use std::sync::Arc;
 
-/// The track built-ins.
+/// The preset's track or a built-in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum TrackChoice {
+    Preset,
     Slab,
     Ballasted,
-}
-
-impl TrackChoice {
-    fn params(self) -> TrackParams {
-        match self {
-            TrackChoice::Slab => TrackParams::slab(),
-            TrackChoice::Ballasted => TrackParams::ballasted(),
-        }
-    }
-
-    fn name(self) -> &'static str {
-        match self {
-            TrackChoice::Slab => "slab track",
-            TrackChoice::Ballasted => "ballasted track",
-        }
-    }
 }
 
 fn vehicle_name(kind: VehicleKind) -> &'static str {
@@ -69,6 +57,8 @@ enum ImpactChoice {
 }
 
 pub struct Setup {
+    /// The session's dynamics the fields were last filled from.
+    base: Simulation,
     pub track: TrackChoice,
     pub vehicle: VehicleKind,
     pub speed_kmh: f64,
@@ -88,28 +78,61 @@ pub struct Setup {
 
 impl Default for Setup {
     fn default() -> Self {
-        let sim = Simulation::default();
-        Self {
-            track: TrackChoice::Slab,
-            vehicle: sim.vehicle.kind,
+        let mut setup = Self {
+            base: Simulation::default(),
+            track: TrackChoice::Preset,
+            vehicle: VehicleKind::Full,
             speed_kmh: 100.0,
             flat: FlatChoice::Current,
             mode: InputMode::RadiusDeviation,
             impact: ImpactChoice::Midspan,
             impact_fraction: 0.25,
             lateral_mm: 0.0,
-            dt_us: s_to_us(sim.solver.dt),
-            track_length: sim.track.length,
-            modes: sim.track.modes,
-            after_impact_ms: s_to_ms(sim.run.after_impact),
-        }
+            dt_us: 0.0,
+            track_length: 0.0,
+            modes: 0,
+            after_impact_ms: 0.0,
+        };
+        setup.fill();
+        setup
     }
 }
 
 impl Setup {
+    /// Takes the fields from `base` (the session's dynamics) when it changed, e.g. by loading a preset.
+    pub fn follow(&mut self, base: &Simulation) {
+        if &self.base != base {
+            self.base = base.clone();
+            self.fill();
+        }
+    }
+
+    fn fill(&mut self) {
+        let b = &self.base;
+        self.track = TrackChoice::Preset;
+        self.vehicle = b.vehicle.kind;
+        self.dt_us = s_to_us(b.solver.dt);
+        self.track_length = b.track.length;
+        self.modes = b.track.modes;
+        self.after_impact_ms = s_to_ms(b.run.after_impact);
+        (self.impact, self.impact_fraction) = match b.run.impact_at {
+            ImpactPosition::Support => (ImpactChoice::Support, self.impact_fraction),
+            ImpactPosition::Midspan => (ImpactChoice::Midspan, self.impact_fraction),
+            ImpactPosition::Fraction { fraction } => (ImpactChoice::Fraction, fraction),
+        };
+    }
+
+    fn track_name(&self, choice: TrackChoice) -> String {
+        match choice {
+            TrackChoice::Preset => format!("preset: {}", self.base.track.name),
+            TrackChoice::Slab => "slab track (built-in)".into(),
+            TrackChoice::Ballasted => "ballasted track (built-in)".into(),
+        }
+    }
+
     /// The run's parameters: the defaults with this setup's choices.
     pub fn simulation(&self) -> Simulation {
-        let mut sim = Simulation::default();
+        let mut sim = self.base.clone();
         sim.vehicle.kind = self.vehicle;
         sim.track = self.track_params();
         sim.solver.dt = us_to_s(self.dt_us);
@@ -126,10 +149,15 @@ impl Setup {
 
     /// The track the run and the receptance use.
     pub fn track_params(&self) -> TrackParams {
+        let track = match self.track {
+            TrackChoice::Preset => self.base.track.clone(),
+            TrackChoice::Slab => TrackParams::slab(),
+            TrackChoice::Ballasted => TrackParams::ballasted(),
+        };
         TrackParams {
             length: self.track_length,
             modes: self.modes,
-            ..self.track.params()
+            ..track
         }
     }
 
@@ -147,12 +175,29 @@ impl Setup {
         }
     }
 
+    /// What a run of this set-up records, for its CSV: `sim` and the flat `params` as a preset.
+    pub fn record(&self, params: &FlatParams, sim: &Simulation) -> RunInputs {
+        let preset = Preset::new("explorer run", &self.describe(), params).with_simulation(sim);
+        RunInputs {
+            wheelflat_version: RunInputs::this_version(),
+            preset,
+            flat: match self.flat {
+                FlatChoice::Current => FlatRecord::Model,
+                FlatChoice::Model(name) => FlatRecord::Baseline { model: name.into() },
+                FlatChoice::None => FlatRecord::None,
+            },
+            input: self.mode,
+            section_mm: self.lateral_mm,
+            speed_kmh: self.speed_kmh,
+        }
+    }
+
     /// One line naming the run's vehicle, track, speed and flat.
     pub fn describe(&self) -> String {
         format!(
             "{} on {}, {:.0} km/h, flat: {}",
             vehicle_name(self.vehicle),
-            self.track.name(),
+            self.track_params().name,
             self.speed_kmh,
             self.flat.name()
         )
@@ -178,16 +223,20 @@ impl Setup {
             ui.end_row();
 
             let label = ui.label("Track");
+            let names = [TrackChoice::Preset, TrackChoice::Slab, TrackChoice::Ballasted].map(|t| (t, self.track_name(t)));
             egui::ComboBox::from_id_salt("dynamics track")
-                .selected_text(self.track.name())
+                .selected_text(self.track_name(self.track))
                 .show_ui(ui, |ui| {
-                    for t in [TrackChoice::Slab, TrackChoice::Ballasted] {
-                        ui.selectable_value(&mut self.track, t, t.name());
+                    for (t, name) in names {
+                        ui.selectable_value(&mut self.track, t, name);
                     }
                 })
                 .response
                 .labelled_by(label.id)
-                .on_hover_text("Slab: the paper's Table A2. Ballasted: Zhai's standard parameter set.");
+                .on_hover_text(
+                    "The last preset's track, or a built-in: slab (the paper's Table A2) or ballasted (Zhai's \
+                     standard set). Rail length and modes below apply to each.",
+                );
             ui.end_row();
 
             let label = ui.label("Speed");
