@@ -221,6 +221,9 @@ pub fn show(ui: &mut egui::Ui, id: &str, figure: &Figure, cursor_ms: Option<f64>
 mod tests {
     use super::*;
     use crate::dynamics::{Histories, RunOutput, RunSummary, Simulation};
+    use crate::geometry::FlatParams;
+    use crate::io::preset::Preset;
+    use crate::io::run_record::{FlatRecord, RunInputs};
     use std::sync::Arc;
 
     /// A one-wheelset run of 8 samples 1 ms apart whose flat wheel (right) leaves the rail twice.
@@ -250,9 +253,18 @@ mod tests {
         };
         let mut sim = Simulation::default();
         sim.vehicle.kind = crate::dynamics::VehicleKind::SingleWheelset;
+        let inputs = RunInputs {
+            wheelflat_version: RunInputs::this_version(),
+            preset: Preset::new("test", "", &FlatParams::default()),
+            flat: FlatRecord::None,
+            input: Default::default(),
+            section_mm: 0.0,
+            speed_kmh: 100.0,
+        };
         Finished {
             sim,
             description: "test".into(),
+            inputs: Arc::new(inputs),
             output: Arc::new(RunOutput { summary, histories }),
             tread: vec![0.0; 8],
             tread_depth: 0.0,
