@@ -10,9 +10,10 @@ use support::explorer::{explorer, wait_for_notice};
 use support::reconstruction_ui::text_of;
 use wheelflat::app::WheelflatApp;
 use wheelflat::app::session::Level;
-use wheelflat::dynamics::VehicleParams;
+use wheelflat::dynamics::{VehicleKind, VehicleParams};
+use wheelflat::io::run_export::read_run_inputs;
 
-/// The explorer on the Dynamics tab (which starts computing the track receptance).
+/// The explorer on the Dynamics tab.
 fn dynamics_tab() -> Harness<'static, WheelflatApp> {
     let mut h = explorer(false);
     h.get_by_label("Dynamics").click();
@@ -91,7 +92,9 @@ fn the_tab_opens_with_its_set_up_and_the_receptance() {
     assert!(h.query_by_label("Vehicle–track dynamics").is_some());
     assert!(h.query_by_label("No run yet: set it up and press Run.").is_some());
     assert!(h.query_by_role_and_label(Role::ComboBox, "Track").is_some());
-    // The receptance is computed on a worker when the tab opens, and again for another track.
+    // The receptance is computed on a worker when its section opens, and again for another track.
+    assert!(h.query_by_label_contains("static flexibility").is_none());
+    h.get_by_label("Track receptance").click();
     let slab = wait_for_label(&mut h, "static flexibility", "");
     assert!(h.query_by_label("receptance plot").is_some());
     choose(&mut h, "Track", "ballasted track (built-in)");
@@ -119,6 +122,55 @@ fn a_fast_run_fills_the_results_table() {
     assert!(number(&cell(&h, "steps")) > 0.0);
     assert!(h.query_by_label("wheel-rail force plot").is_some());
     assert!(h.query_by_label("run animation").is_some());
+
+    // The histories export as a run CSV that records the run; the force plot as an image.
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("run.csv");
+    export(&mut h, &csv, "Export run data");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let inputs = read_run_inputs(&text).expect("the run's record on top");
+    assert_eq!(inputs.speed_kmh, 100.0);
+    assert_eq!(inputs.preset.simulation().vehicle.kind, VehicleKind::SingleWheelset);
+    assert_eq!(inputs.preset.simulation().track.length, 16.0);
+    let rows = text.lines().filter(|l| !l.starts_with('#')).count();
+    assert_eq!(rows as f64 - 1.0, number(&cell(&h, "steps")), "one row per step");
+    let png = dir.path().join("force.png");
+    export(&mut h, &png, "Export force plot");
+    assert!(std::fs::read(&png).unwrap().starts_with(b"\x89PNG"));
+}
+
+/// Sets the export file to `path`, clicks `button` and waits for the file.
+fn export(h: &mut Harness<'static, WheelflatApp>, path: &std::path::Path, button: &str) {
+    if h.query_by_label("Export file").is_none() {
+        h.get_by_label("Exports").click();
+        settle(h);
+    }
+    h.get_by_label("Export file").set_text_value_accesskit(path.to_str().unwrap());
+    settle(h);
+    h.get_by_label(button).scroll_to_me();
+    settle(h);
+    h.get_by_label(button).click();
+    wait_for_notice(h, &format!("wrote {}", path.display()));
+}
+
+#[test]
+fn a_loaded_preset_sets_up_the_run() {
+    let mut h = dynamics_tab();
+    let vehicle = |h: &Harness<'static, WheelflatApp>| {
+        let node = h.get_by_role_and_label(Role::ComboBox, "Vehicle");
+        node.accesskit_node().value().unwrap_or_default()
+    };
+    assert_eq!(vehicle(&h), "full vehicle (CRH3C)");
+    h.get_by_label("Presets").click();
+    settle(&mut h);
+    h.get_by_label("Single wheelset on slab track (teaching)").click();
+    settle(&mut h);
+    assert_eq!(vehicle(&h), "single wheelset");
+    let track = h.get_by_role_and_label(Role::ComboBox, "Track");
+    assert_eq!(
+        track.accesskit_node().value().unwrap_or_default(),
+        "preset: CRTS slab track (Table A2)"
+    );
 }
 
 #[test]

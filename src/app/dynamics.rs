@@ -181,13 +181,14 @@ impl DynamicsWorkspace {
         self.status = Status::Failed(message);
     }
 
+    fn receptance_done(&mut self, result: Result<Result<Receptance, DynamicsError>, String>) {
+        let name = self.receptance_for.as_ref().map_or(String::new(), |t| t.name.clone());
+        self.receptance_result = Some((name, result.and_then(|r| r.map_err(|e| e.to_string()))));
+    }
+
     /// Keeps the receptance plot on the set-up's track: one computation at a time (it cannot be
     /// cancelled), started again when it ends if the track changed meanwhile.
     fn update_receptance(&mut self, ctx: &egui::Context) {
-        if let Some(result) = self.receptance.poll() {
-            let name = self.receptance_for.as_ref().map_or(String::new(), |t| t.name.clone());
-            self.receptance_result = Some((name, result.and_then(|r| r.map_err(|e| e.to_string()))));
-        }
         let track = self.setup.track_params();
         if !self.receptance.busy() && self.receptance_for.as_ref() != Some(&track) {
             let t = track.clone();
@@ -355,8 +356,19 @@ impl DynamicsWorkspace {
         });
     }
 
+    /// The receptance section; computed only while it is open.
     fn receptance_ui(&mut self, ui: &mut egui::Ui, session: &mut Session) {
-        ui.heading("Track receptance");
+        egui::CollapsingHeader::new("Track receptance")
+            .id_salt("dynamics receptance")
+            .show(ui, |ui| {
+                if let Some(result) = self.receptance.poll() {
+            self.receptance_done(result);
+        }
+                self.receptance_plot(ui, session);
+            });
+    }
+
+    fn receptance_plot(&mut self, ui: &mut egui::Ui, session: &mut Session) {
         if self.receptance.busy() {
             ui.horizontal(|ui| {
                 ui.spinner();
