@@ -50,7 +50,8 @@ fn choose(h: &mut Harness<'static, WheelflatApp>, label: &str, option: &str) {
 }
 
 fn set_number(h: &mut Harness<'static, WheelflatApp>, label: &str, value: f64) {
-    h.get_by_role_and_label(Role::SpinButton, label).set_value_accesskit(value);
+    h.get_by_role_and_label(Role::SpinButton, label)
+        .set_value_accesskit(value);
     settle(h);
 }
 
@@ -94,6 +95,8 @@ fn the_tab_opens_with_its_set_up_and_the_receptance() {
     assert!(h.query_by_role_and_label(Role::ComboBox, "Track").is_some());
     // The receptance is computed on a worker when its section opens, and again for another track.
     assert!(h.query_by_label_contains("static flexibility").is_none());
+    // Fewer rail modes than the default, for a quicker test.
+    set_number(&mut h, "Rail modes", 60.0);
     h.get_by_label("Track receptance").click();
     let slab = wait_for_label(&mut h, "static flexibility", "");
     assert!(h.query_by_label("receptance plot").is_some());
@@ -145,7 +148,8 @@ fn export(h: &mut Harness<'static, WheelflatApp>, path: &std::path::Path, button
         h.get_by_label("Exports").click();
         settle(h);
     }
-    h.get_by_label("Export file").set_text_value_accesskit(path.to_str().unwrap());
+    h.get_by_label("Export file")
+        .set_text_value_accesskit(path.to_str().unwrap());
     settle(h);
     h.get_by_label(button).scroll_to_me();
     settle(h);
@@ -200,7 +204,10 @@ fn the_scrubber_moves_the_cursor() {
     let cursor = |h: &Harness<'static, WheelflatApp>| text_of(&h.get_by_label_contains("cursor at t = "));
     assert!(cursor(&h).starts_with("cursor at t = 0.000 ms"), "{}", cursor(&h));
     let scrubber = h.get_by_role_and_label(Role::Slider, "animation time");
-    let end: f64 = scrubber.accesskit_node().max_numeric_value().expect("the scrubber's range");
+    let end: f64 = scrubber
+        .accesskit_node()
+        .max_numeric_value()
+        .expect("the scrubber's range");
     assert!(end > 1.0, "run of {end} ms");
     let target = (0.6 * end * 1000.0).round() / 1000.0;
     scrubber.set_value_accesskit(target);

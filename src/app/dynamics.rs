@@ -208,7 +208,10 @@ impl DynamicsWorkspace {
                 self.start(ui.ctx(), session);
             }
             let running = self.run.busy();
-            if ui.add_enabled(running && !self.run.cancelling(), egui::Button::new("Cancel")).clicked() {
+            if ui
+                .add_enabled(running && !self.run.cancelling(), egui::Button::new("Cancel"))
+                .clicked()
+            {
                 self.run.cancel();
             }
             match (&self.status, self.run.progress()) {
@@ -257,7 +260,11 @@ impl DynamicsWorkspace {
                     format!("{:.3} ms", s_to_ms(s.contact_loss)),
                     "Total time the flat wheel is off the rail",
                 );
-                row("static load", kn(s.static_load), "Static load of the flat wheel, from the equilibrium");
+                row(
+                    "static load",
+                    kn(s.static_load),
+                    "Static load of the flat wheel, from the equilibrium",
+                );
                 row("P2", kn(s.p2), "Peak of the low-passed force");
                 row(
                     "P2, Jenkins",
@@ -361,9 +368,7 @@ impl DynamicsWorkspace {
         egui::CollapsingHeader::new("Track receptance")
             .id_salt("dynamics receptance")
             .show(ui, |ui| {
-                if let Some(result) = self.receptance.poll() {
-            self.receptance_done(result);
-        }
+                self.update_receptance(ui.ctx());
                 self.receptance_plot(ui, session);
             });
     }
@@ -401,7 +406,9 @@ impl Workspace for DynamicsWorkspace {
     fn ui(&mut self, ui: &mut egui::Ui, session: &mut Session) {
         self.setup.follow(&session.simulation);
         self.poll(session);
-        self.update_receptance(ui.ctx());
+        if let Some(result) = self.receptance.poll() {
+            self.receptance_done(result);
+        }
         if self.run.busy() || self.receptance.busy() {
             // The progress bar moves and the answers arrive even if nothing else does.
             ui.ctx().request_repaint_after(std::time::Duration::from_millis(50));
