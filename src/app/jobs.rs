@@ -10,6 +10,8 @@ use std::sync::mpsc::{Receiver, Sender, channel};
 
 /// What a finished job reports.
 #[derive(Debug)]
+// A preset is large, but outcomes are few (one per finished job) and moved once: boxing buys nothing.
+#[allow(clippy::large_enum_variant)]
 pub enum Outcome {
     /// A file was written.
     Wrote(PathBuf),

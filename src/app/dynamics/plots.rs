@@ -11,7 +11,7 @@ use egui_plot::{Legend, Plot, VLine};
 
 /// "wheelset 1 right" for wheel index 2·wheelset + side.
 pub fn wheel_name(wheel: usize) -> String {
-    let side = if wheel % 2 == 0 { "left" } else { "right" };
+    let side = if wheel.is_multiple_of(2) { "left" } else { "right" };
     format!("wheelset {} {side}", wheel / 2 + 1)
 }
 
