@@ -219,4 +219,13 @@ fn the_scrubber_moves_the_cursor() {
         shown <= target && shown > target - step_ms - 1e-3,
         "cursor at {shown} ms, scrubbed to {target} ms"
     );
+    // Play moves the cursor on; Pause holds it.
+    h.get_by_label("Play").click();
+    h.run_steps(10);
+    h.get_by_label("Pause").click();
+    h.run_steps(2);
+    let paused = number(cursor(&h).trim_start_matches("cursor at t = "));
+    assert!(paused > shown, "playing from {shown} ms reached {paused} ms");
+    h.run_steps(10);
+    assert_eq!(number(cursor(&h).trim_start_matches("cursor at t = ")), paused);
 }

@@ -17,7 +17,7 @@ use crate::dynamics::{
 use crate::io::figure::{Figure, FigureFormat};
 use crate::io::run_export::write_run_csv;
 use crate::io::run_record::RunInputs;
-use crate::units::{kmh_to_mps, n_to_kn, s_to_ms, s_to_us};
+use crate::units::{kmh_to_mps, ms_to_s, n_to_kn, s_to_ms, s_to_us};
 use animation::{Animation, sample_at};
 use egui::RichText;
 use setup::Setup;
@@ -343,11 +343,11 @@ impl DynamicsWorkspace {
         let cursor = Some(s_to_ms(self.animation.time));
         let force = plots::force_figure(run);
         if let Some(t_ms) = plots::show(ui, "wheel-rail force plot", &force, cursor) {
-            self.animation.time = (t_ms / s_to_ms(1.0)).clamp(0.0, end);
+            self.animation.time = ms_to_s(t_ms).clamp(0.0, end);
         }
         let displacement = plots::displacement_figure(run);
         if let Some(t_ms) = plots::show(ui, "displacement plot", &displacement, cursor) {
-            self.animation.time = (t_ms / s_to_ms(1.0)).clamp(0.0, end);
+            self.animation.time = ms_to_s(t_ms).clamp(0.0, end);
         }
         ui.horizontal_wrapped(|ui| {
             Self::export_buttons(ui, session, "force plot", || force);

@@ -4,7 +4,7 @@
 
 use super::Finished;
 use crate::dynamics::model::support_positions;
-use crate::units::{n_to_kn, s_to_ms};
+use crate::units::{ms_to_s, n_to_kn, s_to_ms};
 use egui::{Align2, Color32, FontId, Pos2, Rect, Sense, Shape, Stroke, pos2, vec2};
 use std::f64::consts::PI;
 
@@ -62,15 +62,16 @@ impl Animation {
                 }
                 self.playing = !self.playing;
             }
-            let mut t_ms = s_to_ms(self.time);
-            let scrub = ui.add(
+            let shown = s_to_ms(self.time);
+            let mut t_ms = shown;
+            // No rounding of the value (max_decimals would round it every frame and look like a scrub).
+            ui.add(
                 egui::Slider::new(&mut t_ms, 0.0..=s_to_ms(end))
                     .text("animation time")
-                    .suffix(" ms")
-                    .max_decimals(3),
+                    .suffix(" ms"),
             );
-            if scrub.changed() {
-                self.time = t_ms / s_to_ms(1.0);
+            if t_ms != shown {
+                self.time = ms_to_s(t_ms);
                 self.playing = false;
             }
             let label = ui.label("slow motion ×");
