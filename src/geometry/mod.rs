@@ -3,6 +3,7 @@
 
 pub mod baselines;
 pub mod domain;
+pub mod grid_search;
 pub mod mesh;
 pub mod params;
 pub mod section;

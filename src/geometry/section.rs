@@ -154,6 +154,14 @@ impl WornCubic {
     }
 }
 
+/// Smallest and largest β of the search space (the paper's (1, 5]).
+pub const BETA_RANGE: (f64, f64) = (1.0, 5.0);
+
+/// The largest β of the search: 5, or less where a longer flat would not fit on the wheel.
+pub fn max_beta(dims: &FlatDims) -> f64 {
+    (0.5 * dims.wheel_radius / dims.half_length).min(BETA_RANGE.1)
+}
+
 /// Whether a flat of length β·L0 fits the model: its half-length at most Rw/2 (a 60° arc), so that it
 /// stays a part of the tread rather than a cut through the wheel.
 pub fn fits_on_wheel(dims: &FlatDims, beta: f64) -> bool {
@@ -180,7 +188,7 @@ impl CentreSection {
             return Err(ParamError::TooLong {
                 length_mm: crate::units::m_to_mm(2.0 * beta * dims.half_length),
                 radius_mm: crate::units::m_to_mm(dims.wheel_radius),
-                beta_max: super::domain::max_beta(&dims),
+                beta_max: max_beta(&dims),
             });
         }
         let worn = (Stage::of(beta, gamma) != Stage::New).then(|| WornCubic::leading(&dims, beta, gamma));
