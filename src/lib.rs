@@ -7,6 +7,7 @@
 
 pub mod app;
 pub mod cli;
+pub mod contact;
 pub mod geometry;
 pub mod io;
 pub mod numerics;

@@ -1,0 +1,266 @@
+//! Profile text formats: two-column y–z text or CSV, SIMPACK's `.prw` (wheel) and `.prr` (rail), and the
+//! CSV this library writes (`y_mm,z_mm` in the conventions of [`super`]). Everything is parsed from text;
+//! reading the file is the caller's business. Errors name the profile and the line.
+
+use super::ContactError;
+use super::profile::Profile;
+use super::standard::ProfileKind;
+use crate::units::m_to_mm;
+use thiserror::Error;
+
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum FormatError {
+    #[error("{name}, line {line}: {message}")]
+    Line { name: String, line: usize, message: String },
+    #[error("{name}: no profile points found")]
+    Empty { name: String },
+    #[error("{name}: {source}")]
+    Profile {
+        name: String,
+        #[source]
+        source: ContactError,
+    },
+}
+
+/// How a two-column file's numbers map onto this library's conventions.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReadOptions {
+    pub kind: ProfileKind,
+    /// Metres per file unit (1e-3 for millimetres).
+    pub unit: f64,
+    /// The file's z points the other way than this library's (wheel z down, rail z up).
+    pub flip_z: bool,
+    /// Mirror y. `None`: for a wheel, mirror when the flange (the largest z) lies at the high-y end, so
+    /// that the flange is toward −y; a rail is left as it is.
+    pub mirror_y: Option<bool>,
+}
+
+impl ReadOptions {
+    pub fn new(kind: ProfileKind) -> Self {
+        Self {
+            kind,
+            unit: 1e-3,
+            flip_z: false,
+            mirror_y: None,
+        }
+    }
+}
+
+/// Splits a data line into numbers: commas, semicolons, tabs and spaces all separate.
+fn numbers(line: &str) -> Result<Vec<f64>, String> {
+    line.split(|c: char| c == ',' || c == ';' || c.is_whitespace())
+        .filter(|t| !t.is_empty())
+        .map(|t| t.parse::<f64>().map_err(|_| format!("'{t}' is not a number")))
+        .collect()
+}
+
+/// Points (file line, y, z) from `lines`, skipping blank lines, `#` and `!` comments and a header line
+/// before the first number.
+fn collect_points<'a>(
+    name: &str,
+    lines: impl Iterator<Item = (usize, &'a str)>,
+) -> Result<Vec<(usize, f64, f64)>, FormatError> {
+    let mut points = Vec::new();
+    for (no, raw) in lines {
+        let line = raw.split(['#', '!']).next().unwrap_or("").trim();
+        if line.is_empty() {
+            continue;
+        }
+        let err = |message: String| FormatError::Line {
+            name: name.to_string(),
+            line: no,
+            message,
+        };
+        match numbers(line) {
+            Ok(v) if v.len() >= 2 => {
+                if !(v[0].is_finite() && v[1].is_finite()) {
+                    return Err(err("y and z must be finite".into()));
+                }
+                points.push((no, v[0], v[1]));
+            }
+            Ok(v) => return Err(err(format!("expected two columns y z, found {}", v.len()))),
+            // A header line is allowed before the data.
+            Err(_) if points.is_empty() && line.chars().any(|c| c.is_alphabetic()) => {}
+            Err(message) => return Err(err(message)),
+        }
+    }
+    Ok(points)
+}
+
+/// Applies the options and builds the profile; an order break is reported at its file line.
+fn build(name: &str, mut points: Vec<(usize, f64, f64)>, options: &ReadOptions) -> Result<Profile, FormatError> {
+    if points.is_empty() {
+        return Err(FormatError::Empty { name: name.to_string() });
+    }
+    for p in &mut points {
+        p.1 *= options.unit;
+        p.2 *= options.unit * if options.flip_z { -1.0 } else { 1.0 };
+    }
+    if points.len() >= 2 && points[points.len() - 1].1 < points[0].1 {
+        points.reverse();
+    }
+    let mirror = options.mirror_y.unwrap_or_else(|| {
+        options.kind == ProfileKind::Wheel && {
+            let top = points.iter().max_by(|a, b| a.2.total_cmp(&b.2)).map_or(0.0, |p| p.1);
+            let mid = 0.5 * (points[0].1 + points[points.len() - 1].1);
+            top > mid
+        }
+    });
+    if mirror {
+        for p in &mut points {
+            p.1 = -p.1;
+        }
+        points.reverse();
+    }
+    if let Some(w) = points.windows(2).find(|w| !(w[1].1 > w[0].1)) {
+        return Err(FormatError::Line {
+            name: name.to_string(),
+            line: w[1].0,
+            message: format!(
+                "y = {} does not follow y = {} (line {}): y must run one way without repeats",
+                w[1].1 / options.unit,
+                w[0].1 / options.unit,
+                w[0].0
+            ),
+        });
+    }
+    let yz: Vec<(f64, f64)> = points.iter().map(|p| (p.1, p.2)).collect();
+    Profile::from_points(name, options.kind, &yz).map_err(|source| FormatError::Profile {
+        name: name.to_string(),
+        source,
+    })
+}
+
+/// A two-column y–z text or CSV profile.
+pub fn parse_columns(name: &str, text: &str, options: &ReadOptions) -> Result<Profile, FormatError> {
+    let points = collect_points(name, text.lines().enumerate().map(|(i, l)| (i + 1, l)))?;
+    build(name, points, options)
+}
+
+/// A SIMPACK profile (`.prw` wheel, `.prr` rail): the points between `point.begin` and `point.end`,
+/// in the unit of `units.len.f` (file units per metre, 1000 when absent: millimetres). SIMPACK's z
+/// points down for both, so a rail's z is flipped; `mirror_y` as in [`ReadOptions`].
+pub fn parse_simpack(
+    name: &str,
+    text: &str,
+    kind: ProfileKind,
+    mirror_y: Option<bool>,
+) -> Result<Profile, FormatError> {
+    let mut per_metre = 1000.0;
+    let mut inside = false;
+    let mut seen_block = false;
+    let mut data = Vec::new();
+    for (i, raw) in text.lines().enumerate() {
+        let line = raw.split('!').next().unwrap_or("").trim();
+        let key = line.to_ascii_lowercase();
+        if key.starts_with("point.begin") {
+            inside = true;
+            seen_block = true;
+        } else if key.starts_with("point.end") {
+            inside = false;
+        } else if inside {
+            data.push((i + 1, raw));
+        } else if let Some(value) = key.strip_prefix("units.len.f") {
+            let value = value.trim_start_matches([' ', '=']).trim_end_matches(';').trim();
+            per_metre = value
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite() && *v > 0.0)
+                .ok_or_else(|| FormatError::Line {
+                    name: name.to_string(),
+                    line: i + 1,
+                    message: format!("units.len.f = '{value}' is not a positive number"),
+                })?;
+        }
+    }
+    if !seen_block {
+        return Err(FormatError::Line {
+            name: name.to_string(),
+            line: text.lines().count().max(1),
+            message: "no point.begin … point.end block".into(),
+        });
+    }
+    let points = collect_points(name, data.into_iter())?;
+    let options = ReadOptions {
+        kind,
+        unit: 1.0 / per_metre,
+        flip_z: kind == ProfileKind::Rail,
+        mirror_y,
+    };
+    build(name, points, &options)
+}
+
+/// The profile as `y_mm,z_mm` CSV at its grid points, every `every`-th one.
+pub fn to_csv(profile: &Profile, every: usize) -> String {
+    let mut out = String::from("y_mm,z_mm\n");
+    let every = every.max(1);
+    let pts: Vec<(f64, f64)> = profile.points().collect();
+    for (i, (y, z)) in pts.iter().enumerate() {
+        if i % every == 0 || i == pts.len() - 1 {
+            out.push_str(&format!("{:.4},{:.6}\n", m_to_mm(*y), m_to_mm(*z)));
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::Standard;
+
+    #[test]
+    fn csv_round_trip_keeps_the_profile() {
+        let p = Profile::standard(Standard::S1002);
+        let text = to_csv(&p, 2);
+        let back = parse_columns("s1002.csv", &text, &ReadOptions::new(ProfileKind::Wheel)).unwrap();
+        for y in [-0.05, -0.02, 0.0, 0.013, 0.04] {
+            assert!((back.z(y) - p.z(y)).abs() < 2e-8, "{y}: {} vs {}", back.z(y), p.z(y));
+        }
+    }
+
+    #[test]
+    fn a_wheel_written_the_other_way_round_is_mirrored_and_flipped_by_option() {
+        let p = Profile::standard(Standard::Lma);
+        let text: String = p
+            .points()
+            .step_by(20)
+            .map(|(y, z)| format!("{} {}\n", -m_to_mm(y), -m_to_mm(z)))
+            .collect();
+        let options = ReadOptions {
+            flip_z: true,
+            ..ReadOptions::new(ProfileKind::Wheel)
+        };
+        let back = parse_columns("lma.txt", &text, &options).unwrap();
+        assert!((back.z(0.01) - p.z(0.01)).abs() < 1e-7);
+    }
+
+    #[test]
+    fn errors_name_the_line() {
+        let opts = ReadOptions::new(ProfileKind::Rail);
+        let err = parse_columns("r.csv", "y_mm,z_mm\n0,0\n1,x\n", &opts).unwrap_err();
+        assert_eq!(err.to_string(), "r.csv, line 3: 'x' is not a number");
+        let err = parse_columns("r.csv", "0 0\n1 0\n1 0.1\n2 0\n3 0\n", &opts).unwrap_err();
+        assert!(matches!(err, FormatError::Line { line: 3, .. }), "{err}");
+        let err = parse_columns("r.csv", "0 0 \n1\n", &opts).unwrap_err();
+        assert!(err.to_string().contains("line 2: expected two columns"), "{err}");
+        assert!(matches!(
+            parse_columns("e.csv", "# nothing\n", &opts),
+            Err(FormatError::Empty { .. })
+        ));
+    }
+
+    #[test]
+    fn simpack_rail_is_read_in_its_units_with_z_down() {
+        let mut text = String::from("header.begin\n  version = 1\n  type = 2\nheader.end\nspline.begin\n");
+        text.push_str("  units.len.f = 1.\n  point.begin\n");
+        for i in 0..=40 {
+            let y = -0.02 + 0.001 * i as f64;
+            text.push_str(&format!("   {y} {}\n", 0.3 - (0.09 - y * y).sqrt()));
+        }
+        text.push_str("  point.end\nspline.end\n");
+        let p = parse_simpack("r.prr", &text, ProfileKind::Rail, None).unwrap();
+        assert!(p.z(0.0).abs() < 1e-12 && p.z(0.01) < -1e-4, "z up after reading");
+        let err = parse_simpack("r.prr", "units.len.f = abc\n", ProfileKind::Rail, None).unwrap_err();
+        assert!(err.to_string().starts_with("r.prr, line 1: units.len.f"), "{err}");
+    }
+}

@@ -1,0 +1,214 @@
+//! A wheel or rail profile as the contact search uses it: z(y) in metres on a uniform grid, interpolated
+//! by a natural cubic spline, so that value, slope and curvature are available anywhere in O(1).
+
+use super::ContactError;
+use super::standard::{ProfileKind, Standard};
+use crate::units::mm_to_m;
+
+/// Grid step of every profile, m. Fine enough that the spline's error (~h⁴·z''''/384) stays far below a
+/// micrometre on the tightest standard arc (R12 at the flange tip).
+pub const GRID_STEP: f64 = 0.05e-3;
+
+/// At least this many points make a profile (a cubic needs four).
+pub const MIN_POINTS: usize = 4;
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Profile {
+    pub name: String,
+    pub kind: ProfileKind,
+    start: f64,
+    step: f64,
+    z: Vec<f64>,
+    /// Spline second derivatives at the grid points.
+    m: Vec<f64>,
+}
+
+impl Profile {
+    /// A built-in profile, sampled from its definition.
+    pub fn standard(standard: Standard) -> Self {
+        let shape = standard.shape();
+        let (a, b) = (mm_to_m(shape.start()), mm_to_m(shape.end()));
+        let n = ((b - a) / GRID_STEP).round() as usize;
+        let step = (b - a) / n as f64;
+        let z = (0..=n)
+            .map(|i| mm_to_m(shape.eval(crate::units::m_to_mm(a + step * i as f64)).0))
+            .collect();
+        Self::on_grid(standard.name().to_string(), standard.kind(), a, step, z)
+    }
+
+    /// A profile through `points` (y, z) in metres, y strictly increasing; resampled onto the grid by a
+    /// natural cubic spline through the points.
+    pub fn from_points(name: &str, kind: ProfileKind, points: &[(f64, f64)]) -> Result<Self, ContactError> {
+        if points.len() < MIN_POINTS {
+            return Err(ContactError::TooFewPoints {
+                name: name.to_string(),
+                found: points.len(),
+            });
+        }
+        if let Some(i) = points.windows(2).position(|w| !(w[1].0 > w[0].0)) {
+            return Err(ContactError::NotIncreasing {
+                name: name.to_string(),
+                index: i + 1,
+            });
+        }
+        let (ys, zs): (Vec<f64>, Vec<f64>) = points.iter().copied().unzip();
+        let m = natural_spline(&ys, &zs);
+        let (a, b) = (ys[0], ys[ys.len() - 1]);
+        let n = ((b - a) / GRID_STEP).ceil().max(3.0) as usize;
+        let step = (b - a) / n as f64;
+        let mut k = 0;
+        let z = (0..=n)
+            .map(|i| {
+                let y = a + step * i as f64;
+                while k + 2 < ys.len() && y > ys[k + 1] {
+                    k += 1;
+                }
+                spline_segment(ys[k], ys[k + 1] - ys[k], zs[k], zs[k + 1], m[k], m[k + 1], y).0
+            })
+            .collect();
+        Ok(Self::on_grid(name.to_string(), kind, a, step, z))
+    }
+
+    fn on_grid(name: String, kind: ProfileKind, start: f64, step: f64, z: Vec<f64>) -> Self {
+        let ys: Vec<f64> = (0..z.len()).map(|i| start + step * i as f64).collect();
+        let m = natural_spline(&ys, &z);
+        Self {
+            name,
+            kind,
+            start,
+            step,
+            z,
+            m,
+        }
+    }
+
+    /// The range of y the profile covers, m.
+    pub fn range(&self) -> (f64, f64) {
+        (self.start, self.start + self.step * (self.z.len() - 1) as f64)
+    }
+
+    /// (z, dz/dy, d²z/dy²) at y; outside the range the end segments continue as their cubics.
+    #[inline]
+    pub fn eval(&self, y: f64) -> (f64, f64, f64) {
+        let last = self.z.len() - 2;
+        let t = (y - self.start) / self.step;
+        let i = if t <= 0.0 { 0 } else { (t as usize).min(last) };
+        let y0 = self.start + self.step * i as f64;
+        spline_segment(y0, self.step, self.z[i], self.z[i + 1], self.m[i], self.m[i + 1], y)
+    }
+
+    /// z at y.
+    pub fn z(&self, y: f64) -> f64 {
+        self.eval(y).0
+    }
+
+    /// The grid points (y, z), m.
+    pub fn points(&self) -> impl Iterator<Item = (f64, f64)> + '_ {
+        self.z
+            .iter()
+            .enumerate()
+            .map(|(i, &z)| (self.start + self.step * i as f64, z))
+    }
+
+    /// The same profile with z replaced by `f(y, z)` on the grid (used to cut a flat into a tread).
+    pub fn mapped(&self, name: String, f: impl Fn(f64, f64) -> f64) -> Self {
+        let z = self.points().map(|(y, z)| f(y, z)).collect();
+        Self::on_grid(name, self.kind, self.start, self.step, z)
+    }
+}
+
+/// Second derivatives of the natural cubic spline through (x, y), by the tridiagonal (Thomas) solve.
+fn natural_spline(x: &[f64], y: &[f64]) -> Vec<f64> {
+    let n = x.len();
+    let mut m = vec![0.0; n];
+    if n < 3 {
+        return m;
+    }
+    // Rows i = 1 … n−2: h0·m[i−1] + 2(h0 + h1)·m[i] + h1·m[i+1] = 6·(Δ1/h1 − Δ0/h0).
+    let mut c = vec![0.0; n];
+    let mut d = vec![0.0; n];
+    for i in 1..n - 1 {
+        let (h0, h1) = (x[i] - x[i - 1], x[i + 1] - x[i]);
+        let rhs = 6.0 * ((y[i + 1] - y[i]) / h1 - (y[i] - y[i - 1]) / h0);
+        let diag = 2.0 * (h0 + h1) - h0 * c[i - 1];
+        c[i] = h1 / diag;
+        d[i] = (rhs - h0 * d[i - 1]) / diag;
+    }
+    for i in (1..n - 1).rev() {
+        m[i] = d[i] - c[i] * m[i + 1];
+    }
+    m
+}
+
+/// The spline on [x0, x0 + h] with end values z0, z1 and second derivatives m0, m1, at x.
+#[inline]
+fn spline_segment(x0: f64, h: f64, z0: f64, z1: f64, m0: f64, m1: f64, x: f64) -> (f64, f64, f64) {
+    let (a, b) = ((x0 + h - x) / h, (x - x0) / h);
+    let z = a * z0 + b * z1 + ((a * a * a - a) * m0 + (b * b * b - b) * m1) * h * h / 6.0;
+    let dz = (z1 - z0) / h + ((1.0 - 3.0 * a * a) * m0 + (3.0 * b * b - 1.0) * m1) * h / 6.0;
+    let d2z = a * m0 + b * m1;
+    (z, dz, d2z)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn spline_of_a_circle_recovers_slope_and_curvature() {
+        let r = 0.3;
+        let pts: Vec<(f64, f64)> = (0..=200)
+            .map(|i| {
+                let y = -0.02 + 0.04 * i as f64 / 200.0;
+                (y, (r * r - y * y).sqrt() - r)
+            })
+            .collect();
+        let p = Profile::from_points("circle", ProfileKind::Rail, &pts).unwrap();
+        for y in [-0.015, -0.003, 0.0, 0.0071, 0.012] {
+            let (z, dz, d2z) = p.eval(y);
+            let w = (r * r - y * y).sqrt();
+            assert!((z - (w - r)).abs() < 1e-10, "{y}: {z}");
+            assert!((dz + y / w).abs() < 1e-7, "{y}: {dz}");
+            assert!((d2z + r * r / (w * w * w)).abs() < 1e-3 / r, "{y}: {d2z}");
+        }
+    }
+
+    #[test]
+    fn standard_profiles_follow_their_definitions_between_grid_points() {
+        for s in Standard::ALL {
+            let shape = s.shape();
+            let p = Profile::standard(s);
+            let (a, b) = p.range();
+            // Stay clear of the flange back, where the wheel profile turns vertical.
+            let (mut worst, mut at): (f64, f64) = (0.0, 0.0);
+            for i in 0..997 {
+                let y = a + 0.5e-3 + (b - a - 1e-3) * (i as f64 + 0.37) / 997.0;
+                let (exact, slope, _) = shape.eval(crate::units::m_to_mm(y));
+                // Where the profile turns near vertical (a rail's gauge flank, steeper than 80°) z(y)
+                // changes too fast for the grid; no contact angle reaches that far.
+                if slope.abs() > 80f64.to_radians().tan() {
+                    continue;
+                }
+                let exact = mm_to_m(exact);
+                if (p.z(y) - exact).abs() > worst {
+                    (worst, at) = ((p.z(y) - exact).abs(), y);
+                }
+            }
+            assert!(worst < 1e-7, "{}: {worst:e} at {at}", s.name());
+        }
+    }
+
+    #[test]
+    fn bad_point_lists_are_refused_with_their_position() {
+        let few = [(0.0, 0.0), (1e-3, 0.0)];
+        assert!(matches!(
+            Profile::from_points("p", ProfileKind::Wheel, &few),
+            Err(ContactError::TooFewPoints { found: 2, .. })
+        ));
+        let back = [(0.0, 0.0), (1e-3, 0.0), (0.5e-3, 0.0), (2e-3, 0.0)];
+        assert!(matches!(
+            Profile::from_points("p", ProfileKind::Wheel, &back),
+            Err(ContactError::NotIncreasing { index: 2, .. })
+        ));
+    }
+}

@@ -1,0 +1,367 @@
+//! Rigid contact search of a wheelset at lateral displacement y and yaw 0 (frames in [`super`]).
+//!
+//! With yaw 0 every contact lies in the vertical plane through the axle, where the wheel's surface is
+//! its profile turned by the roll φ. For a pose (y, φ, axle height h) the vertical gap between wheel and
+//! rail, as a function of the wheel's local y, is scanned on a coarse grid and its local minima refined by
+//! golden-section search; the lowest minimum of each side is where that wheel touches when the wheelset
+//! is lowered. The roll is iterated (secant) until both sides' minimum gaps agree, so both wheels touch.
+//! A further local minimum whose gap is within [`SearchOptions::two_point_gap`] of the lowest one is a
+//! second contact point (tread and flange touching at once).
+
+use super::placement::{Track, Wheelset};
+use super::profile::Profile;
+use super::{ContactError, check_range};
+use serde::Serialize;
+
+/// A wheel's tread as the search sees it: z(y) with slope and curvature, in the wheel's local frame.
+pub trait Tread {
+    /// (z, dz/dy, d²z/dy²) at local y.
+    fn eval(&self, y: f64) -> (f64, f64, f64);
+    /// The local y range the profile covers.
+    fn range(&self) -> (f64, f64);
+}
+
+impl Tread for Profile {
+    #[inline]
+    fn eval(&self, y: f64) -> (f64, f64, f64) {
+        Profile::eval(self, y)
+    }
+    fn range(&self) -> (f64, f64) {
+        Profile::range(self)
+    }
+}
+
+/// Inputs of the search.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
+pub struct SearchOptions {
+    /// Step of the coarse scan over the wheel profile, m. Local minima closer than this can merge.
+    pub scan_step: f64,
+    /// Part of the wheel profile next to the flange back left out of the search, m (the back face
+    /// never touches the rail head).
+    pub back_margin: f64,
+    /// A second local minimum of the gap within this much of the lowest one counts as a second contact
+    /// point, m.
+    pub two_point_gap: f64,
+    /// The two sides' minimum gaps agree to this when the roll has converged, m.
+    pub roll_tolerance: f64,
+}
+
+impl Default for SearchOptions {
+    fn default() -> Self {
+        Self {
+            scan_step: 0.5e-3,
+            back_margin: 3e-3,
+            two_point_gap: 10e-6,
+            roll_tolerance: 1e-11,
+        }
+    }
+}
+
+/// Right (+Y) or left side.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum Side {
+    Right,
+    Left,
+}
+
+impl Side {
+    /// Sign of the side frame: u = sign·Y.
+    pub fn sign(self) -> f64 {
+        match self {
+            Side::Right => 1.0,
+            Side::Left => -1.0,
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Side::Right => "right",
+            Side::Left => "left",
+        }
+    }
+}
+
+/// Wheelset pose: lateral displacement, roll and axle height above the track's rail-top level.
+#[derive(Debug, Clone, Copy)]
+struct Pose {
+    lateral: f64,
+    sin: f64,
+    cos: f64,
+    height: f64,
+}
+
+impl Pose {
+    fn new(lateral: f64, roll: f64, height: f64) -> Self {
+        let (sin, cos) = roll.sin_cos();
+        Self {
+            lateral,
+            sin,
+            cos,
+            height,
+        }
+    }
+}
+
+/// One side of the wheelset: its tread, where its nominal circle sits, and its rail.
+struct SideGeometry<'a, T: Tread> {
+    side: Side,
+    tread: &'a T,
+    offset: f64,
+    radius: f64,
+    track: &'a Track,
+}
+
+impl<T: Tread> SideGeometry<'_, T> {
+    /// The wheel point at local y in the side frame (u, Z), and the gap Z − Z_rail(u).
+    #[inline]
+    fn point(&self, pose: &Pose, y: f64) -> (f64, f64, f64) {
+        let s = self.side.sign();
+        let (z, _, _) = self.tread.eval(y);
+        let (wy, wz) = (s * (self.offset + y), -(self.radius + z));
+        let big_y = pose.lateral + wy * pose.cos - wz * pose.sin;
+        let big_z = pose.height + wy * pose.sin + wz * pose.cos;
+        let u = s * big_y;
+        // No rail beyond the rail profile's ends: no contact there.
+        let (lo, hi) = self.track.placed.range();
+        let gap = if (lo..=hi).contains(&u) {
+            big_z - self.track.placed.z(u)
+        } else {
+            f64::INFINITY
+        };
+        (u, big_z, gap)
+    }
+
+    #[inline]
+    fn gap(&self, pose: &Pose, y: f64) -> f64 {
+        self.point(pose, y).2
+    }
+
+    /// Local minima of the gap over the wheel profile, lowest first, refined.
+    fn minima(&self, pose: &Pose, options: &SearchOptions) -> Vec<(f64, f64)> {
+        let (a, b) = self.tread.range();
+        let a = a + options.back_margin;
+        let n = (((b - a) / options.scan_step).ceil() as usize).max(2);
+        let h = (b - a) / n as f64;
+        let at = |i: usize| a + h * i as f64;
+        let g: Vec<f64> = (0..=n).map(|i| self.gap(pose, at(i))).collect();
+        let mut found: Vec<(f64, f64)> = (0..=n)
+            .filter(|&i| (i == 0 || g[i] <= g[i - 1]) && (i == n || g[i] < g[i + 1]))
+            .map(|i| {
+                let (lo, hi) = (at(i.saturating_sub(1)), at((i + 1).min(n)));
+                golden(|y| self.gap(pose, y), lo, hi)
+            })
+            .collect();
+        found.sort_by(|p, q| p.1.total_cmp(&q.1));
+        found
+    }
+
+    /// The contact at local wheel y, in the solved pose.
+    fn contact(&self, pose: &Pose, y: f64, gap: f64) -> Contact {
+        let (z, dz, d2z) = self.tread.eval(y);
+        let (u, big_z, _) = self.point(pose, y);
+        let (rail_y, rail_z) = self.track.to_rail(u, big_z - gap);
+        let (_, rail_slope, rail_d2) = self.track.rail.eval(rail_y);
+        let (_, placed_slope, _) = self.track.placed.eval(u);
+        let rolling_radius = self.radius + z;
+        let wheel_norm = (1.0 + dz * dz).sqrt();
+        Contact {
+            wheel_y: y,
+            rail_y,
+            rail_z,
+            rolling_radius,
+            contact_angle: placed_slope.atan(),
+            wheel_lateral_curvature: -d2z / wheel_norm.powi(3),
+            wheel_rolling_curvature: 1.0 / (rolling_radius * wheel_norm),
+            rail_lateral_curvature: -rail_d2 / (1.0 + rail_slope * rail_slope).powf(1.5),
+            gap_above_minimum: gap,
+        }
+    }
+}
+
+/// Minimum of a unimodal f on [lo, hi] by golden-section search, to 1e-10 m.
+fn golden(f: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> (f64, f64) {
+    const INV_PHI: f64 = 0.618_033_988_749_894_9;
+    let mut x1 = hi - INV_PHI * (hi - lo);
+    let mut x2 = lo + INV_PHI * (hi - lo);
+    let (mut f1, mut f2) = (f(x1), f(x2));
+    while hi - lo > 1e-10 {
+        if f1 <= f2 {
+            hi = x2;
+            (x2, f2) = (x1, f1);
+            x1 = hi - INV_PHI * (hi - lo);
+            f1 = f(x1);
+        } else {
+            lo = x1;
+            (x1, f1) = (x2, f2);
+            x2 = lo + INV_PHI * (hi - lo);
+            f2 = f(x2);
+        }
+    }
+    if f1 <= f2 { (x1, f1) } else { (x2, f2) }
+}
+
+/// One contact point.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Contact {
+    /// Lateral position on the wheel profile (local), m.
+    pub wheel_y: f64,
+    /// Lateral position on the rail profile (local), m.
+    pub rail_y: f64,
+    /// Height on the rail profile (local), m.
+    pub rail_z: f64,
+    /// Rolling radius r0 + z(wheel_y), m.
+    pub rolling_radius: f64,
+    /// Contact angle δ, rad.
+    pub contact_angle: f64,
+    /// Principal curvatures, 1/m (convex positive): the wheel across and along the tread, the rail
+    /// across the head (along the rail it is 0).
+    pub wheel_lateral_curvature: f64,
+    pub wheel_rolling_curvature: f64,
+    pub rail_lateral_curvature: f64,
+    /// Gap left at this point when the wheel touches at its main point, m (0 for the main point).
+    pub gap_above_minimum: f64,
+}
+
+/// The contact of both wheels at one lateral displacement.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WheelsetContact {
+    /// Lateral displacement y, m.
+    pub lateral: f64,
+    /// Roll φ, rad.
+    pub roll: f64,
+    /// Axle height above the track's rail-top level, m.
+    pub axle_height: f64,
+    pub right: Contact,
+    pub left: Contact,
+    /// Second contact points (two-point contact), if any.
+    pub right_second: Option<Contact>,
+    pub left_second: Option<Contact>,
+}
+
+impl WheelsetContact {
+    /// Rolling-radius difference Δr = r_right − r_left, m.
+    pub fn rolling_radius_difference(&self) -> f64 {
+        self.right.rolling_radius - self.left.rolling_radius
+    }
+}
+
+/// Contact of `wheelset` on `track` at lateral displacement `lateral`.
+pub fn solve(
+    wheelset: &Wheelset,
+    track: &Track,
+    lateral: f64,
+    options: &SearchOptions,
+) -> Result<WheelsetContact, ContactError> {
+    solve_with_right(&wheelset.right, wheelset, track, lateral, options)
+}
+
+/// As [`solve`], with the right wheel's tread given separately (a tread with a flat cut into it).
+pub fn solve_with_right<T: Tread>(
+    right: &T,
+    wheelset: &Wheelset,
+    track: &Track,
+    lateral: f64,
+    options: &SearchOptions,
+) -> Result<WheelsetContact, ContactError> {
+    check_range("lateral displacement", lateral, -0.05, 0.05, "−50 … 50 mm")?;
+    check_range("scan step", options.scan_step, 1e-6, 5e-3, "0.001 … 5 mm")?;
+    let radius = wheelset.options.radius;
+    let sides = (
+        SideGeometry {
+            side: Side::Right,
+            tread: right,
+            offset: wheelset.right_offset,
+            radius,
+            track,
+        },
+        SideGeometry {
+            side: Side::Left,
+            tread: &wheelset.left,
+            offset: wheelset.left_offset,
+            radius,
+            track,
+        },
+    );
+    let lateral_mm = crate::units::m_to_mm(lateral);
+    let lowest = |pose: &Pose| -> Result<(Vec<(f64, f64)>, Vec<(f64, f64)>), ContactError> {
+        let r = sides.0.minima(pose, options);
+        let l = sides.1.minima(pose, options);
+        let no = |side: Side| ContactError::NoContact {
+            side: side.name(),
+            lateral_mm,
+        };
+        if r.is_empty() || !r[0].1.is_finite() {
+            return Err(no(Side::Right));
+        }
+        if l.is_empty() || !l[0].1.is_finite() {
+            return Err(no(Side::Left));
+        }
+        Ok((r, l))
+    };
+    // f(φ) = min gap right − min gap left; raising the right wheel by φ·(offset) makes f grow by about
+    // the track width per radian, which seeds the secant.
+    let width = wheelset.right_offset + wheelset.left_offset;
+    let f = |roll: f64| -> Result<(f64, (Vec<(f64, f64)>, Vec<(f64, f64)>)), ContactError> {
+        let m = lowest(&Pose::new(lateral, roll, radius))?;
+        Ok((m.0[0].1 - m.1[0].1, m))
+    };
+    let (mut r0, (mut f0, mut m)) = (0.0, f(0.0)?);
+    let mut r1 = -f0 / width;
+    let mut converged = f0.abs() <= options.roll_tolerance;
+    if !converged {
+        for _ in 0..40 {
+            let (f1, m1) = f(r1)?;
+            m = m1;
+            if f1.abs() <= options.roll_tolerance {
+                converged = true;
+                r0 = r1;
+                break;
+            }
+            let slope = if f1 != f0 { (f1 - f0) / (r1 - r0) } else { width };
+            // A jump of a contact point makes f discontinuous: fall back to the geometric slope then.
+            let slope = if slope > 0.1 * width && slope < 10.0 * width {
+                slope
+            } else {
+                width
+            };
+            (r0, f0) = (r1, f1);
+            r1 -= f1 / slope;
+        }
+    }
+    if !converged {
+        return Err(ContactError::RollNotConverged { lateral_mm });
+    }
+    let roll = r0;
+    let gap = m.0[0].1;
+    let pose = Pose::new(lateral, roll, radius - gap);
+    let second = |minima: &[(f64, f64)], side: &dyn Fn(f64, f64) -> Contact| {
+        minima
+            .iter()
+            .skip(1)
+            .find(|&&(y, g)| g - minima[0].1 <= options.two_point_gap && (y - minima[0].0).abs() > 1e-3)
+            .map(|&(y, g)| side(y, g - minima[0].1))
+    };
+    let right_at = |y: f64, g: f64| sides.0.contact(&pose, y, g);
+    let left_at = |y: f64, g: f64| sides.1.contact(&pose, y, g);
+    Ok(WheelsetContact {
+        lateral,
+        roll,
+        axle_height: radius - gap,
+        right: right_at(m.0[0].0, 0.0),
+        left: left_at(m.1[0].0, 0.0),
+        right_second: second(&m.0, &right_at),
+        left_second: second(&m.1, &left_at),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn golden_finds_the_vertex_of_a_parabola() {
+        let (x, f) = golden(|x| (x - 0.3).powi(2) + 1.0, -1.0, 2.0);
+        // f is flat at its minimum: x is found to about sqrt(ε).
+        assert!((x - 0.3).abs() < 1e-7 && (f - 1.0).abs() < 1e-14, "{x} {f}");
+    }
+}
