@@ -160,3 +160,71 @@ fn flange_contact_appears_where_the_flange_closes_the_gap() {
     }
     panic!("no flange contact within 15 mm");
 }
+
+/// An independent search: the wheel surface on a 2 µm grid, the roll by bisection.
+fn brute_force(ws: &Wheelset, track: &Track, lateral: f64) -> (f64, f64, f64) {
+    let r0 = ws.options.radius;
+    let side_min = |roll: f64, right: bool| -> (f64, f64) {
+        let (profile, offset, sign) = if right {
+            (&ws.right, ws.right_offset, 1.0)
+        } else {
+            (&ws.left, ws.left_offset, -1.0)
+        };
+        let (a, b) = profile.range();
+        let (s, c) = roll.sin_cos();
+        let n = ((b - a - 3e-3) / 2e-6) as usize;
+        let mut best = (f64::NAN, f64::INFINITY);
+        for i in 0..=n {
+            let y = a + 3e-3 + 2e-6 * i as f64;
+            // Wheel point in the wheelset frame, turned by the roll, moved by the displacement.
+            let (wy, wz) = (sign * (offset + y), -(r0 + profile.z(y)));
+            let big_y = lateral + c * wy - s * wz;
+            let big_z = r0 + s * wy + c * wz;
+            let u = sign * big_y;
+            let (lo, hi) = track.placed.range();
+            if u < lo || u > hi {
+                continue;
+            }
+            let gap = big_z - track.placed.z(u);
+            if gap < best.1 {
+                best = (y, gap);
+            }
+        }
+        best
+    };
+    let f = |roll: f64| side_min(roll, true).1 - side_min(roll, false).1;
+    let (mut lo, mut hi) = (-0.02, 0.02);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if f(mid) > 0.0 { hi = mid } else { lo = mid }
+    }
+    let roll = 0.5 * (lo + hi);
+    let (yr, _) = side_min(roll, true);
+    let (yl, _) = side_min(roll, false);
+    (yr, yl, ws.right.z(yr) - ws.left.z(yl))
+}
+
+#[test]
+fn s1002_on_60e1_agrees_with_a_brute_force_search() {
+    let (ws, track) = pair(Standard::S1002, Standard::Uic60E1);
+    for y_mm in [0.0, 1.5, 3.0, 5.0, 6.5, -2.5] {
+        let y = y_mm * 1e-3;
+        let c = solve(&ws, &track, y, &SearchOptions::default()).unwrap();
+        let (yr, yl, dr) = brute_force(&ws, &track, y);
+        assert!(
+            (c.right.wheel_y - yr).abs() < 0.1e-3,
+            "{y_mm} mm right: {} vs {yr}",
+            c.right.wheel_y
+        );
+        assert!(
+            (c.left.wheel_y - yl).abs() < 0.1e-3,
+            "{y_mm} mm left: {} vs {yl}",
+            c.left.wheel_y
+        );
+        assert!(
+            (c.rolling_radius_difference() - dr).abs() < 0.01e-3,
+            "{y_mm} mm Δr: {} vs {dr}",
+            c.rolling_radius_difference()
+        );
+    }
+}

@@ -1,10 +1,13 @@
 //! The command line: one file per subcommand, all writing machine-readable output to a given writer.
 //! Millimetres at this edge, SI inside.
 
+mod contact;
 mod domain;
 mod info;
+mod jump;
 mod mesh;
 mod profile;
+mod profile_export;
 mod reconstruct;
 
 use crate::geometry::{FlatDims, FlatParams, FlatSurface};
@@ -44,6 +47,12 @@ pub enum Command {
     /// Flat surface reconstructed from measured roughness files (cubic B-spline), with its size, depth
     /// and optionally the fitted model.
     Reconstruct(reconstruct::ReconstructArgs),
+    /// Wheel–rail contact points, rolling-radius difference and equivalent conicity of a wheelset.
+    Contact(contact::ContactArgs),
+    /// Lateral jump of the contact point while the wheel rolls over its flat.
+    Jump(jump::JumpArgs),
+    /// A wheel or rail profile as CSV: y_mm,z_mm.
+    ProfileExport(profile_export::ProfileExportArgs),
 }
 
 /// d, α and the two radii, shared by every subcommand.
@@ -121,6 +130,9 @@ pub fn run(command: &Command, out: &mut dyn Write) -> anyhow::Result<()> {
         Command::Profile(args) => profile::run(args, out),
         Command::Mesh(args) => mesh::run(args, out),
         Command::Reconstruct(args) => reconstruct::run(args, out),
+        Command::Contact(args) => contact::run(args, out),
+        Command::Jump(args) => jump::run(args, out),
+        Command::ProfileExport(args) => profile_export::run(args, out),
         Command::Explore { preset } => {
             let preset = preset.as_deref().map(crate::io::preset::Preset::load).transpose()?;
             crate::app::run(preset).map_err(|e| anyhow::anyhow!("cannot open the explorer window: {e}"))

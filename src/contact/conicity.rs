@@ -19,7 +19,7 @@ pub fn sweep(
     step: f64,
     options: &SearchOptions,
 ) -> Result<Vec<WheelsetContact>, ContactError> {
-    check_range("sweep step", step, 1e-6, 0.01, "0.001 … 10 mm")?;
+    check_range("sweep step", step, 1e-6, 0.01, "1e-6 … 0.01 m")?;
     if !(from.is_finite() && to.is_finite() && from <= to) {
         return Err(ContactError::OutOfRange {
             parameter: "sweep",

@@ -12,6 +12,20 @@ use thiserror::Error;
 pub enum FormatError {
     #[error("{name}, line {line}: {message}")]
     Line { name: String, line: usize, message: String },
+    #[error("cannot read profile file {name}: {message}")]
+    Io { name: String, message: String },
+    #[error("'{spec}' is neither a {kind} profile name ({names}) nor a readable file")]
+    Unknown {
+        spec: String,
+        kind: &'static str,
+        names: String,
+    },
+    #[error("{name} is a {found} profile, not a {wanted} profile")]
+    WrongKind {
+        name: String,
+        found: &'static str,
+        wanted: &'static str,
+    },
     #[error("{name}: no profile points found")]
     Empty { name: String },
     #[error("{name}: {source}")]
@@ -188,6 +202,67 @@ pub fn parse_simpack(
         mirror_y,
     };
     build(name, points, &options)
+}
+
+fn kind_name(kind: ProfileKind) -> &'static str {
+    match kind {
+        ProfileKind::Wheel => "wheel",
+        ProfileKind::Rail => "rail",
+    }
+}
+
+/// A profile by built-in name (case-insensitive) or from a file: `.prw`/`.prr` as SIMPACK, anything
+/// else as two-column text with `options`. `read` reads the file (the caller's I/O), so this module
+/// touches no files itself.
+pub fn load(
+    spec: &str,
+    options: &ReadOptions,
+    read: impl FnOnce(&std::path::Path) -> std::io::Result<String>,
+) -> Result<Profile, FormatError> {
+    let kind = options.kind;
+    if let Some(s) = super::Standard::by_name(spec) {
+        if s.kind() != kind {
+            return Err(FormatError::WrongKind {
+                name: s.name().to_string(),
+                found: kind_name(s.kind()),
+                wanted: kind_name(kind),
+            });
+        }
+        return Ok(Profile::standard(s));
+    }
+    let path = std::path::Path::new(spec);
+    let text = read(path).map_err(|e| {
+        if e.kind() == std::io::ErrorKind::NotFound && path.extension().is_none() {
+            let names: Vec<&str> = super::Standard::ALL
+                .iter()
+                .filter(|s| s.kind() == kind)
+                .map(|s| s.name())
+                .collect();
+            FormatError::Unknown {
+                spec: spec.to_string(),
+                kind: kind_name(kind),
+                names: names.join(", "),
+            }
+        } else {
+            FormatError::Io {
+                name: spec.to_string(),
+                message: e.to_string(),
+            }
+        }
+    })?;
+    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    match ext.as_deref() {
+        Some("prw") | Some("prr") => parse_simpack(spec, &text, kind, options.mirror_y),
+        _ => parse_columns(spec, &text, options),
+    }
+}
+
+/// Grid points between two exported rows: 0.1 mm apart.
+pub const EXPORT_EVERY: usize = 2;
+
+/// A built-in profile as shipped in `assets/profiles/NAME.csv`.
+pub fn standard_csv(standard: super::Standard) -> String {
+    to_csv(&Profile::standard(standard), EXPORT_EVERY)
 }
 
 /// The profile as `y_mm,z_mm` CSV at its grid points, every `every`-th one.

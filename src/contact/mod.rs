@@ -29,7 +29,7 @@
 pub mod conicity;
 pub mod format;
 pub mod hertz;
-// pub mod jump;
+pub mod jump;
 pub mod placement;
 pub mod profile;
 pub mod search;
@@ -50,8 +50,6 @@ pub enum ContactError {
     TooFewPoints { name: String, found: usize },
     #[error("profile '{name}': y must increase strictly, but point {index} (counting from 0) does not")]
     NotIncreasing { name: String, index: usize },
-    #[error("'{0}' is not a {1}: use one of {2} or a profile file")]
-    UnknownProfile(String, &'static str, String),
     #[error("{parameter} = {value} is outside its allowed range {allowed}")]
     OutOfRange {
         parameter: &'static str,

@@ -45,7 +45,7 @@ impl Track {
     /// the canted rail's highest point.
     pub fn new(rail: Profile, options: TrackOptions) -> Result<Self, ContactError> {
         check_range("gauge", options.gauge, 0.5, 2.5, "0.5 … 2.5 m")?;
-        check_range("gauge depth", options.gauge_depth, 0.0, 0.03, "0 … 30 mm")?;
+        check_range("gauge depth", options.gauge_depth, 0.0, 0.03, "0 … 0.03 m")?;
         // Steeper cants would fold the 1:20 flank over in the side frame.
         check_range("cant", options.cant, 0.0, 1.0 / 25.0, "0 … 1/25")?;
         let theta = options.cant.atan();
@@ -126,7 +126,7 @@ impl Wheelset {
 
     pub fn with_wheels(right: Profile, left: Profile, options: WheelsetOptions) -> Result<Self, ContactError> {
         check_range("back-to-back", options.back_to_back, 0.5, 2.5, "0.5 … 2.5 m")?;
-        check_range("wheel radius", options.radius, 0.1, 1.0, "100 … 1000 mm")?;
+        check_range("wheel radius", options.radius, 0.1, 1.0, "0.1 … 1 m")?;
         Ok(Self {
             right_offset: options.back_to_back / 2.0 - right.range().0,
             left_offset: options.back_to_back / 2.0 - left.range().0,

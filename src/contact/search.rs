@@ -17,6 +17,10 @@ use serde::Serialize;
 pub trait Tread {
     /// (z, dz/dy, d²z/dy²) at local y.
     fn eval(&self, y: f64) -> (f64, f64, f64);
+    /// z alone at local y (the scan's hot path).
+    fn z(&self, y: f64) -> f64 {
+        self.eval(y).0
+    }
     /// The local y range the profile covers.
     fn range(&self) -> (f64, f64);
 }
@@ -25,6 +29,10 @@ impl Tread for Profile {
     #[inline]
     fn eval(&self, y: f64) -> (f64, f64, f64) {
         Profile::eval(self, y)
+    }
+    #[inline]
+    fn z(&self, y: f64) -> f64 {
+        Profile::z(self, y)
     }
     fn range(&self) -> (f64, f64) {
         Profile::range(self)
@@ -116,7 +124,7 @@ impl<T: Tread> SideGeometry<'_, T> {
     #[inline]
     fn point(&self, pose: &Pose, y: f64) -> (f64, f64, f64) {
         let s = self.side.sign();
-        let (z, _, _) = self.tread.eval(y);
+        let z = self.tread.z(y);
         let (wy, wz) = (s * (self.offset + y), -(self.radius + z));
         let big_y = pose.lateral + wy * pose.cos - wz * pose.sin;
         let big_z = pose.height + wy * pose.sin + wz * pose.cos;
@@ -134,6 +142,20 @@ impl<T: Tread> SideGeometry<'_, T> {
     #[inline]
     fn gap(&self, pose: &Pose, y: f64) -> f64 {
         self.point(pose, y).2
+    }
+
+    /// The contact candidates, the touching one first: the refined local minima of the gap, lowest
+    /// first, unless `keep` holds a point whose gap is within its tolerance of the lowest: then that
+    /// point touches (the search cannot tell it from the minimum).
+    fn candidates(&self, pose: &Pose, options: &SearchOptions, keep: Option<Keep>) -> Vec<(f64, f64)> {
+        let mut found = self.minima(pose, options);
+        if let (Some(keep), Some(&(_, lowest))) = (keep, found.first()) {
+            let g = self.gap(pose, keep.wheel_y);
+            if g - lowest <= keep.tolerance {
+                found.insert(0, (keep.wheel_y, g));
+            }
+        }
+        found
     }
 
     /// Local minima of the gap over the wheel profile, lowest first, refined.
@@ -176,6 +198,16 @@ impl<T: Tread> SideGeometry<'_, T> {
             gap_above_minimum: gap,
         }
     }
+}
+
+/// A contact point the search keeps while the gap elsewhere is not lower by more than `tolerance`:
+/// the accuracy of a contact search, below which a change of the surface does not move the contact.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Keep {
+    /// Local wheel y of the kept point, m.
+    pub wheel_y: f64,
+    /// Gap difference that moves the contact, m.
+    pub tolerance: f64,
 }
 
 /// Minimum of a unimodal f on [lo, hi] by golden-section search, to 1e-10 m.
@@ -252,19 +284,21 @@ pub fn solve(
     lateral: f64,
     options: &SearchOptions,
 ) -> Result<WheelsetContact, ContactError> {
-    solve_with_right(&wheelset.right, wheelset, track, lateral, options)
+    solve_with_right(&wheelset.right, wheelset, track, lateral, options, None)
 }
 
-/// As [`solve`], with the right wheel's tread given separately (a tread with a flat cut into it).
+/// As [`solve`], with the right wheel's tread given separately (a tread with a flat cut into it) and
+/// optionally a point on it that keeps the contact while the search cannot tell it from the minimum.
 pub fn solve_with_right<T: Tread>(
     right: &T,
     wheelset: &Wheelset,
     track: &Track,
     lateral: f64,
     options: &SearchOptions,
+    keep_right: Option<Keep>,
 ) -> Result<WheelsetContact, ContactError> {
-    check_range("lateral displacement", lateral, -0.05, 0.05, "−50 … 50 mm")?;
-    check_range("scan step", options.scan_step, 1e-6, 5e-3, "0.001 … 5 mm")?;
+    check_range("lateral displacement", lateral, -0.05, 0.05, "−0.05 … 0.05 m")?;
+    check_range("scan step", options.scan_step, 1e-6, 5e-3, "1e-6 … 5e-3 m")?;
     let radius = wheelset.options.radius;
     let sides = (
         SideGeometry {
@@ -284,7 +318,7 @@ pub fn solve_with_right<T: Tread>(
     );
     let lateral_mm = crate::units::m_to_mm(lateral);
     let lowest = |pose: &Pose| -> Result<(Vec<(f64, f64)>, Vec<(f64, f64)>), ContactError> {
-        let r = sides.0.minima(pose, options);
+        let r = sides.0.candidates(pose, options, keep_right);
         let l = sides.1.minima(pose, options);
         let no = |side: Side| ContactError::NoContact {
             side: side.name(),
@@ -338,7 +372,7 @@ pub fn solve_with_right<T: Tread>(
         minima
             .iter()
             .skip(1)
-            .find(|&&(y, g)| g - minima[0].1 <= options.two_point_gap && (y - minima[0].0).abs() > 1e-3)
+            .find(|&&(y, g)| (g - minima[0].1).abs() <= options.two_point_gap && (y - minima[0].0).abs() > 1e-3)
             .map(|&(y, g)| side(y, g - minima[0].1))
     };
     let right_at = |y: f64, g: f64| sides.0.contact(&pose, y, g);

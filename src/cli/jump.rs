@@ -1,0 +1,134 @@
+//! `wheelflat jump`: the right wheel rolls over its flat; per rolling step the lateral contact positions
+//! on both wheels, and the steps where the flat wheel's contact has jumped.
+
+use super::contact::PairArgs;
+use super::{FlatArgs, ShapeArgs};
+use crate::contact::SearchOptions;
+use crate::contact::jump::{JumpOptions, roll_over_flat};
+use crate::geometry::FlatSurface;
+use crate::units::{m_to_mm, mm_to_m};
+use clap::Args;
+use serde::Serialize;
+use std::io::Write;
+
+#[derive(Debug, Clone, Args)]
+pub struct JumpArgs {
+    #[command(flatten)]
+    pub pair: PairArgs,
+    #[command(flatten)]
+    pub flat: FlatArgs,
+    #[command(flatten)]
+    pub shape: ShapeArgs,
+    /// Read the flat from a wheelflat preset (.json) instead of the flat options.
+    #[arg(long, value_name = "FILE")]
+    pub preset: Option<std::path::PathBuf>,
+    /// Rolling steps over the flat's length.
+    #[arg(long, value_name = "N", default_value_t = JumpOptions::default().steps)]
+    pub steps: usize,
+    /// Lateral displacement of the wheelset, mm.
+    #[arg(
+        long = "lateral-mm",
+        value_name = "Y",
+        default_value_t = 0.0,
+        allow_negative_numbers = true
+    )]
+    pub lateral_mm: f64,
+    /// Accuracy of the contact search, µm: the gap change that moves the flat wheel's contact.
+    #[arg(
+        long = "tolerance-um",
+        value_name = "E",
+        default_value_t = 10.0,
+        allow_negative_numbers = true
+    )]
+    pub tolerance_um: f64,
+    /// JSON instead of CSV.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Serialize)]
+struct Step {
+    step: usize,
+    position_mm: f64,
+    right_y_wheel_mm: f64,
+    left_y_wheel_mm: f64,
+    right_y_rail_mm: f64,
+    left_y_rail_mm: f64,
+    jumped: bool,
+}
+
+#[derive(Serialize)]
+struct Output {
+    wheel: String,
+    rail: String,
+    flat: String,
+    tolerance_um: f64,
+    jump_start_step: Option<usize>,
+    jump_end_step: Option<usize>,
+    duration_steps: usize,
+    duration_mm: f64,
+    steps: Vec<Step>,
+}
+
+pub fn run(args: &JumpArgs, out: &mut dyn Write) -> anyhow::Result<()> {
+    let surface = match &args.preset {
+        Some(path) => FlatSurface::new(&crate::io::preset::Preset::load(path)?.params())?,
+        None => super::surface(&args.flat, &args.shape)?,
+    };
+    let (wheelset, track) = args.pair.build(surface.dims().wheel_radius)?;
+    let options = JumpOptions {
+        steps: args.steps,
+        lateral: mm_to_m(args.lateral_mm),
+        tolerance: args.tolerance_um * 1e-6,
+    };
+    let jump = roll_over_flat(&wheelset, &track, &surface, &options, &SearchOptions::default())?;
+    let output = Output {
+        wheel: wheelset.right.name.clone(),
+        rail: track.rail.name.clone(),
+        flat: surface.params().to_string(),
+        tolerance_um: args.tolerance_um,
+        jump_start_step: jump.jump_start_step,
+        jump_end_step: jump.jump_end_step,
+        duration_steps: jump.duration_steps(),
+        duration_mm: m_to_mm(jump.duration_length()),
+        steps: jump
+            .steps
+            .iter()
+            .map(|s| Step {
+                step: s.step,
+                position_mm: m_to_mm(s.position),
+                right_y_wheel_mm: m_to_mm(s.right_wheel_y),
+                left_y_wheel_mm: m_to_mm(s.left_wheel_y),
+                right_y_rail_mm: m_to_mm(s.right_rail_y),
+                left_y_rail_mm: m_to_mm(s.left_rail_y),
+                jumped: s.jumped,
+            })
+            .collect(),
+    };
+    if args.json {
+        serde_json::to_writer_pretty(&mut *out, &output)?;
+        writeln!(out)?;
+        return Ok(());
+    }
+    writeln!(
+        out,
+        "step,position_mm,right_y_wheel_mm,left_y_wheel_mm,right_y_rail_mm,left_y_rail_mm,jumped"
+    )?;
+    for s in &output.steps {
+        writeln!(
+            out,
+            "{},{:.4},{:.4},{:.4},{:.4},{:.4},{}",
+            s.step, s.position_mm, s.right_y_wheel_mm, s.left_y_wheel_mm, s.right_y_rail_mm, s.left_y_rail_mm, s.jumped
+        )?;
+    }
+    let show = |s: Option<usize>| s.map_or("none".to_string(), |s| s.to_string());
+    writeln!(
+        out,
+        "# jump_start_step {}, jump_end_step {}, duration {} steps ({:.3} mm of rolling)",
+        show(output.jump_start_step),
+        show(output.jump_end_step),
+        output.duration_steps,
+        output.duration_mm
+    )?;
+    Ok(())
+}

@@ -1,0 +1,149 @@
+//! The contact, jump and profile-export subcommands as scripts use them.
+
+use std::process::{Command, Output};
+
+fn wheelflat(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_wheelflat"))
+        .args(args)
+        .output()
+        .expect("run wheelflat")
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    let out = wheelflat(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("valid JSON")
+}
+
+fn failure(args: &[&str]) -> String {
+    let out = wheelflat(args);
+    assert!(!out.status.success(), "{args:?} should fail");
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+#[test]
+fn contact_at_one_displacement_reports_both_wheels_in_mm_and_degrees() {
+    let v = json(&[
+        "contact",
+        "--wheel",
+        "S1002",
+        "--rail",
+        "60E1",
+        "--lateral-mm",
+        "2",
+        "--json",
+    ]);
+    for side in ["right", "left"] {
+        for key in ["y_wheel_mm", "y_rail_mm", "rolling_radius_mm", "contact_angle_deg"] {
+            assert!(v[side][key].is_number(), "{side}.{key} in {v}");
+        }
+    }
+    let r = v["right"]["rolling_radius_mm"].as_f64().unwrap();
+    let l = v["left"]["rolling_radius_mm"].as_f64().unwrap();
+    assert!(r > l && (r - l - v["delta_r_mm"].as_f64().unwrap()).abs() < 1e-9, "{v}");
+    assert!((r - 460.0).abs() < 2.0);
+}
+
+#[test]
+fn a_sweep_gives_an_odd_delta_r_curve_and_the_conicity() {
+    let v = json(&[
+        "contact",
+        "--wheel",
+        "S1002",
+        "--rail",
+        "60E1",
+        "--back-to-back-mm",
+        "1360",
+        "--sweep-mm",
+        "-4:4:0.5",
+        "--json",
+    ]);
+    let rows = v["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 17);
+    assert_eq!(rows[0]["lateral_mm"].as_f64(), Some(-4.0));
+    for (a, b) in rows.iter().zip(rows.iter().rev()) {
+        let (da, db) = (a["delta_r_mm"].as_f64().unwrap(), b["delta_r_mm"].as_f64().unwrap());
+        assert!((da + db).abs() < 1e-5, "{da} {db}");
+    }
+    let g = v["equivalent_conicity"].as_f64().expect("a conicity at 3 mm");
+    assert!(g > 0.05 && g < 0.5, "{g}");
+}
+
+#[test]
+fn jump_reports_the_steps_and_the_jump() {
+    let v = json(&["jump", "--beta", "2", "--gamma", "1", "--steps", "61", "--json"]);
+    let steps = v["steps"].as_array().unwrap();
+    assert_eq!(steps.len(), 61);
+    let (a, b) = (
+        v["jump_start_step"].as_u64().unwrap(),
+        v["jump_end_step"].as_u64().unwrap(),
+    );
+    assert!(a < 30 && b > 30 && a + b == 60, "{a} {b}");
+    assert_eq!(v["duration_steps"].as_u64(), Some(b - a + 1));
+    assert_eq!(steps[30]["jumped"].as_bool(), Some(true));
+    assert_eq!(steps[0]["jumped"].as_bool(), Some(false));
+}
+
+#[test]
+fn jump_reads_the_flat_from_a_preset() {
+    let preset = concat!(env!("CARGO_MANIFEST_DIR"), "/presets/completely-worn-0.6mm.json");
+    let from_preset = json(&["jump", "--preset", preset, "--json"]);
+    assert!(
+        from_preset["flat"].as_str().unwrap().contains("0.6"),
+        "{}",
+        from_preset["flat"]
+    );
+    // A huge tolerance: the contact never moves.
+    let never = json(&["jump", "--preset", preset, "--tolerance-um", "1000", "--json"]);
+    assert!(never["jump_start_step"].is_null());
+    assert_eq!(never["duration_steps"].as_u64(), Some(0));
+}
+
+#[test]
+fn profile_export_writes_the_shipped_data_and_reads_back() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("s1002.csv");
+    let o = wheelflat(&["profile-export", "--wheel", "S1002", "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let written = std::fs::read_to_string(&out).unwrap();
+    let shipped = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/profiles/S1002.csv")).unwrap();
+    assert_eq!(written, shipped);
+    assert!(written.starts_with("y_mm,z_mm\n-70.0000,"));
+    // The exported file works as a wheel profile.
+    let v = json(&["contact", "--wheel", out.to_str().unwrap(), "--rail", "60E1", "--json"]);
+    let named = json(&["contact", "--wheel", "S1002", "--rail", "60E1", "--json"]);
+    let (a, b) = (
+        v["right"]["y_wheel_mm"].as_f64().unwrap(),
+        named["right"]["y_wheel_mm"].as_f64().unwrap(),
+    );
+    assert!((a - b).abs() < 0.05, "{a} vs {b}");
+}
+
+#[test]
+fn bad_profiles_and_options_are_named() {
+    let e = failure(&["contact", "--wheel", "LMX"]);
+    assert!(
+        e.contains("'LMX' is neither a wheel profile name (LMA, LMB10, S1002)"),
+        "{e}"
+    );
+    let e = failure(&["profile-export", "--wheel", "CHN60", "--out", "/tmp/never.csv"]);
+    assert!(e.contains("CHN60 is a rail profile, not a wheel profile"), "{e}");
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.csv");
+    std::fs::write(&bad, "y_mm,z_mm\n-70,10\n-60,12\noops,3\n").unwrap();
+    let e = failure(&["contact", "--wheel", bad.to_str().unwrap()]);
+    assert!(e.contains("bad.csv, line 4: 'oops' is not a number"), "{e}");
+    let e = failure(&["contact", "--sweep-mm", "3:1:0.5"]);
+    assert!(e.contains("FROM ≤ TO"), "{e}");
+    let e = failure(&["contact", "--lateral-mm", "80"]);
+    assert!(
+        e.contains("lateral displacement = 0.08 is outside its allowed range −0.05 … 0.05 m"),
+        "{e}"
+    );
+    let e = failure(&["jump", "--tolerance-um", "-1"]);
+    assert!(e.contains("search tolerance"), "{e}");
+}
