@@ -2,6 +2,7 @@
 //! `ui` method. A new capability adds one [`Workspace`] (a tab of the central area) in a new file and one
 //! line in [`WheelflatApp::new`].
 
+mod contact;
 mod domain_plot;
 mod export;
 mod guide;
@@ -64,6 +65,7 @@ impl WheelflatApp {
             Box::new(reconstruction::ReconstructionWorkspace::new(
                 cc.wgpu_render_state.as_ref(),
             )),
+            Box::new(contact::ContactWorkspace::default()),
             Box::new(guide::GuideWorkspace),
         ];
         Self {

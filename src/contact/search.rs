@@ -190,6 +190,8 @@ impl<T: Tread> SideGeometry<'_, T> {
             wheel_y: y,
             rail_y,
             rail_z,
+            side_u: u,
+            side_z: big_z - gap,
             rolling_radius,
             contact_angle: placed_slope.atan(),
             wheel_lateral_curvature: -d2z / wheel_norm.powi(3),
@@ -241,6 +243,9 @@ pub struct Contact {
     pub rail_y: f64,
     /// Height on the rail profile (local), m.
     pub rail_z: f64,
+    /// The point on the rail in the side frame (u outward from the track centre, Z up), m.
+    pub side_u: f64,
+    pub side_z: f64,
     /// Rolling radius r0 + z(wheel_y), m.
     pub rolling_radius: f64,
     /// Contact angle δ, rad.
@@ -275,6 +280,37 @@ impl WheelsetContact {
     pub fn rolling_radius_difference(&self) -> f64 {
         self.right.rolling_radius - self.left.rolling_radius
     }
+}
+
+/// The wheel profile of `side` in its side frame (u, Z), m, in the pose the search found, every
+/// `every`-th grid point (for drawing the wheel on its rail).
+pub fn wheel_outline(
+    wheelset: &Wheelset,
+    track: &Track,
+    side: Side,
+    contact: &WheelsetContact,
+    every: usize,
+) -> Vec<(f64, f64)> {
+    let (tread, offset) = match side {
+        Side::Right => (&wheelset.right, wheelset.right_offset),
+        Side::Left => (&wheelset.left, wheelset.left_offset),
+    };
+    let geometry = SideGeometry {
+        side,
+        tread,
+        offset,
+        radius: wheelset.options.radius,
+        track,
+    };
+    let pose = Pose::new(contact.lateral, contact.roll, contact.axle_height);
+    tread
+        .points()
+        .step_by(every.max(1))
+        .map(|(y, _)| {
+            let (u, z, _) = geometry.point(&pose, y);
+            (u, z)
+        })
+        .collect()
 }
 
 /// Contact of `wheelset` on `track` at lateral displacement `lateral`.
