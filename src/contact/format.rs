@@ -126,7 +126,7 @@ fn build(name: &str, mut points: Vec<(usize, f64, f64)>, options: &ReadOptions) 
         }
         points.reverse();
     }
-    if let Some(w) = points.windows(2).find(|w| !(w[1].1 > w[0].1)) {
+    if let Some(w) = points.windows(2).find(|w| w[1].1 <= w[0].1 || w[1].1.is_nan()) {
         return Err(FormatError::Line {
             name: name.to_string(),
             line: w[1].0,

@@ -45,7 +45,7 @@ impl Profile {
                 found: points.len(),
             });
         }
-        if let Some(i) = points.windows(2).position(|w| !(w[1].0 > w[0].0)) {
+        if let Some(i) = points.windows(2).position(|w| w[1].0 <= w[0].0 || w[1].0.is_nan()) {
             return Err(ContactError::NotIncreasing {
                 name: name.to_string(),
                 index: i + 1,

@@ -313,6 +313,9 @@ pub fn wheel_outline(
         .collect()
 }
 
+/// Contact candidates of one side, (local wheel y, gap), the touching one first.
+type Candidates = Vec<(f64, f64)>;
+
 /// Contact of `wheelset` on `track` at lateral displacement `lateral`.
 pub fn solve(
     wheelset: &Wheelset,
@@ -353,7 +356,7 @@ pub fn solve_with_right<T: Tread>(
         },
     );
     let lateral_mm = crate::units::m_to_mm(lateral);
-    let lowest = |pose: &Pose| -> Result<(Vec<(f64, f64)>, Vec<(f64, f64)>), ContactError> {
+    let lowest = |pose: &Pose| -> Result<(Candidates, Candidates), ContactError> {
         let r = sides.0.candidates(pose, options, keep_right);
         let l = sides.1.minima(pose, options);
         let no = |side: Side| ContactError::NoContact {
@@ -371,7 +374,7 @@ pub fn solve_with_right<T: Tread>(
     // f(φ) = min gap right − min gap left; raising the right wheel by φ·(offset) makes f grow by about
     // the track width per radian, which seeds the secant.
     let width = wheelset.right_offset + wheelset.left_offset;
-    let f = |roll: f64| -> Result<(f64, (Vec<(f64, f64)>, Vec<(f64, f64)>)), ContactError> {
+    let f = |roll: f64| -> Result<(f64, (Candidates, Candidates)), ContactError> {
         let m = lowest(&Pose::new(lateral, roll, radius))?;
         Ok((m.0[0].1 - m.1[0].1, m))
     };
