@@ -158,6 +158,26 @@ impl<T: Tread> SideGeometry<'_, T> {
         found
     }
 
+    /// The candidates `prev` refined again in this pose within a scan step of where they were, lowest
+    /// first, with the kept point as in [`Self::candidates`].
+    fn refined(&self, pose: &Pose, options: &SearchOptions, prev: &[(f64, f64)], keep: Option<Keep>) -> Candidates {
+        let (a, b) = self.tread.range();
+        let (a, h) = (a + options.back_margin, options.scan_step);
+        let mut found: Candidates = prev
+            .iter()
+            .filter(|p| keep.is_none_or(|k| p.0 != k.wheel_y))
+            .map(|&(y, _)| golden(|y| self.gap(pose, y), (y - h).max(a), (y + h).min(b)))
+            .collect();
+        found.sort_by(|p, q| p.1.total_cmp(&q.1));
+        if let (Some(keep), Some(&(_, lowest))) = (keep, found.first()) {
+            let g = self.gap(pose, keep.wheel_y);
+            if g - lowest <= keep.tolerance {
+                found.insert(0, (keep.wheel_y, g));
+            }
+        }
+        found
+    }
+
     /// Local minima of the gap over the wheel profile, lowest first, refined.
     fn minima(&self, pose: &Pose, options: &SearchOptions) -> Vec<(f64, f64)> {
         let (a, b) = self.tread.range();
@@ -166,8 +186,14 @@ impl<T: Tread> SideGeometry<'_, T> {
         let h = (b - a) / n as f64;
         let at = |i: usize| a + h * i as f64;
         let g: Vec<f64> = (0..=n).map(|i| self.gap(pose, at(i))).collect();
-        let mut found: Vec<(f64, f64)> = (0..=n)
+        let mut lows: Vec<usize> = (0..=n)
             .filter(|&i| (i == 0 || g[i] <= g[i - 1]) && (i == n || g[i] < g[i + 1]))
+            .collect();
+        // Only the lowest few can touch or make a second contact point: refine those.
+        lows.sort_by(|&i, &j| g[i].total_cmp(&g[j]));
+        lows.truncate(REFINED_MINIMA);
+        let mut found: Vec<(f64, f64)> = lows
+            .into_iter()
             .map(|i| {
                 let (lo, hi) = (at(i.saturating_sub(1)), at((i + 1).min(n)));
                 golden(|y| self.gap(pose, y), lo, hi)
@@ -201,6 +227,9 @@ impl<T: Tread> SideGeometry<'_, T> {
         }
     }
 }
+
+/// Local minima of the coarse scan refined per side, lowest first.
+const REFINED_MINIMA: usize = 3;
 
 /// A contact point the search keeps while the gap elsewhere is not lower by more than `tolerance`:
 /// the accuracy of a contact search, below which a change of the surface does not move the contact.
@@ -378,28 +407,40 @@ pub fn solve_with_right<T: Tread>(
         let m = lowest(&Pose::new(lateral, roll, radius))?;
         Ok((m.0[0].1 - m.1[0].1, m))
     };
+    // Between roll iterations the candidates move little: refine them where they were, and scan the
+    // whole profile again only to confirm a converged roll (a contact may have jumped meanwhile).
+    let near = |roll: f64, prev: &(Candidates, Candidates)| -> (f64, (Candidates, Candidates)) {
+        let pose = Pose::new(lateral, roll, radius);
+        let r = sides.0.refined(&pose, options, &prev.0, keep_right);
+        let l = sides.1.refined(&pose, options, &prev.1, None);
+        (r[0].1 - l[0].1, (r, l))
+    };
     let (mut r0, (mut f0, mut m)) = (0.0, f(0.0)?);
     let mut r1 = -f0 / width;
     let mut converged = f0.abs() <= options.roll_tolerance;
-    if !converged {
-        for _ in 0..40 {
-            let (f1, m1) = f(r1)?;
-            m = m1;
+    let mut iterations = 0;
+    while !converged && iterations < 60 {
+        iterations += 1;
+        let (mut f1, mut m1) = near(r1, &m);
+        if f1.abs() <= options.roll_tolerance {
+            (f1, m1) = f(r1)?;
             if f1.abs() <= options.roll_tolerance {
                 converged = true;
                 r0 = r1;
+                m = m1;
                 break;
             }
-            let slope = if f1 != f0 { (f1 - f0) / (r1 - r0) } else { width };
-            // A jump of a contact point makes f discontinuous: fall back to the geometric slope then.
-            let slope = if slope > 0.1 * width && slope < 10.0 * width {
-                slope
-            } else {
-                width
-            };
-            (r0, f0) = (r1, f1);
-            r1 -= f1 / slope;
         }
+        m = m1;
+        let slope = if f1 != f0 { (f1 - f0) / (r1 - r0) } else { width };
+        // A jump of a contact point makes f discontinuous: fall back to the geometric slope then.
+        let slope = if slope > 0.1 * width && slope < 10.0 * width {
+            slope
+        } else {
+            width
+        };
+        (r0, f0) = (r1, f1);
+        r1 -= f1 / slope;
     }
     if !converged {
         return Err(ContactError::RollNotConverged { lateral_mm });
