@@ -2,6 +2,7 @@
 //! `ui` method. A new capability adds one [`Workspace`] (a tab of the central area) in a new file and one
 //! line in [`WheelflatApp::new`].
 
+mod contact;
 mod domain_plot;
 mod dynamics;
 mod export;
@@ -66,6 +67,7 @@ impl WheelflatApp {
                 cc.wgpu_render_state.as_ref(),
             )),
             Box::new(dynamics::DynamicsWorkspace::default()),
+            Box::new(contact::ContactWorkspace::default()),
             Box::new(guide::GuideWorkspace),
         ];
         Self {
