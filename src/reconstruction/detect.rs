@@ -1,11 +1,19 @@
 //! One measured section: remove spikes, find the unworn baseline, detect the flat's window and its depth.
 //!
-//! Real traces carry a few µm of noise, isolated spikes of up to ~100 µm and 10–30 µm of long-wave
-//! out-of-roundness. Depth is measured from the local unworn surface (a robust fit that excludes the
-//! flat), not from the raw zero.
+//! Real traces carry 4–7 µm of roughness, isolated spikes of up to ~100 µm one to three points wide, and
+//! 20–50 µm of long-wave out-of-roundness. Depth is measured from the local unworn surface (a robust fit that
+//! excludes the flat), not from the raw zero: the raw minimum minus that baseline, since the despiker never
+//! moves a point of a flat's bottom.
 
-use nalgebra::{Matrix3, Vector3};
+mod baseline;
+mod despike;
+mod window;
+
 use serde::{Deserialize, Serialize};
+
+pub use baseline::quadratic_fit;
+use baseline::{LocalFit, bridged, flank_reach, local_baseline, mad_sigma, trend};
+pub use window::EXTENT_LEVEL;
 
 /// Which way the flat points in the file's deviation column.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -16,16 +24,25 @@ pub enum FlatSign {
 }
 
 /// Settings of the per-section processing; the defaults work on instrument data at 1 mm steps.
+///
+/// A flat is reported when its depth (deepest point below the local baseline) is at least `detect_sigma`
+/// noise σ and at least `min_depth`, when at least `min_points` consecutive points around its deepest point are
+/// deeper than [`EXTENT_LEVEL`] of that depth, and when the baseline has unworn flanks on both sides inside
+/// the record (never at a record's start or end, where it would be extrapolated). σ is the noise of the
+/// detrended record outside the flat: 1.4826 × the median absolute deviation of its residual.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct DetectOptions {
-    /// Points in the running median that spikes are measured against (odd).
-    pub despike_window: usize,
-    /// A point is a spike when it departs from the running median by this many noise σ.
+    /// A point is a spike when it departs this many noise σ from the median level of the points on its left
+    /// and from that of the points on its right, both in the same direction.
     pub spike_sigma: f64,
+    /// Widest spike, points: a wider run of departing points is a feature of the wheel.
+    pub spike_width: usize,
     /// A flat must be deeper than this many noise σ …
     pub detect_sigma: f64,
-    /// … and deeper than this, m.
+    /// … and deeper than this, m …
     pub min_depth: f64,
+    /// … over at least this many consecutive points.
+    pub min_points: usize,
     /// Length over which the long-wave trend is taken as a median block, m.
     pub trend_block: f64,
     pub sign: FlatSign,
@@ -34,10 +51,11 @@ pub struct DetectOptions {
 impl Default for DetectOptions {
     fn default() -> Self {
         Self {
-            despike_window: 9,
-            spike_sigma: 6.0,
-            detect_sigma: 6.0,
+            spike_sigma: 4.0,
+            spike_width: 3,
+            detect_sigma: 4.0,
             min_depth: 8e-6,
+            min_points: 5,
             trend_block: 0.025,
             sign: FlatSign::Negative,
         }
@@ -54,6 +72,9 @@ pub struct FlatWindow {
     pub centre: f64,
     /// Deepest point below the local baseline, m.
     pub depth: f64,
+    /// One standard uncertainty of `depth` from the noise, m: the deepest point's own noise and the local
+    /// baseline's fitting error there, σ·√(1 + rᵀ(AᵀA)⁻¹r).
+    pub depth_uncertainty: f64,
 }
 
 impl FlatWindow {
@@ -67,103 +88,125 @@ impl FlatWindow {
 pub struct Analysis {
     /// Positions, strictly increasing, m.
     pub positions: Vec<f64>,
-    /// Deviations with the spikes replaced by the running median, m (file sign).
+    /// Deviations with the spikes replaced, m (file sign).
     pub despiked: Vec<f64>,
     /// The unworn surface, m (file sign).
     pub baseline: Vec<f64>,
     /// Depth below the baseline, positive into the wheel, m.
     pub depth: Vec<f64>,
-    /// High-frequency noise σ, m.
+    /// Noise σ of the detrended record outside the flat, m.
     pub noise: f64,
     pub spikes: usize,
     pub window: Option<FlatWindow>,
+    /// Why the deepest dip is not taken as a flat, when one was considered and refused.
+    pub refused: Option<String>,
 }
 
 /// Processes one section with increasing `positions` (m) and `deviations` (m). `window` overrides the
 /// detected flat window (start, end), m.
 pub fn analyse(positions: &[f64], deviations: &[f64], options: &DetectOptions, window: Option<(f64, f64)>) -> Analysis {
     let n = positions.len().min(deviations.len());
-    let (positions, raw) = (&positions[..n], &deviations[..n]);
+    let positions = &positions[..n];
     let sign = match options.sign {
         FlatSign::Negative => 1.0,
         FlatSign::Positive => -1.0,
     };
-    let (despiked, noise, spikes) = despike(raw, options.despike_window.max(3) | 1, options.spike_sigma);
+    // Flats point down in `values`, whatever the file's sign.
+    let values: Vec<f64> = deviations[..n].iter().map(|v| sign * v).collect();
     let step = if n > 1 {
         (positions[n - 1] - positions[0]) / (n - 1) as f64
     } else {
         1e-3
     };
     let block = ((options.trend_block / step).round() as usize).clamp(3, n.max(3));
-    let mut baseline = trend(&despiked, block);
-    let depth_from =
-        |baseline: &[f64]| -> Vec<f64> { baseline.iter().zip(&despiked).map(|(b, s)| sign * (b - s)).collect() };
-    let mut depth = depth_from(&baseline);
-    let threshold = (options.detect_sigma * noise).max(options.min_depth);
-    let mut found = match window {
-        Some((start, end)) => Some((start, end)),
-        None => detect_window(positions, &depth, noise, threshold),
-    };
+
+    // 1. Spikes, measured against the noise of the detrended record.
+    let first = trend(&values, block);
+    let residual: Vec<f64> = values.iter().zip(&first).map(|(v, t)| v - t).collect();
+    let limit = (options.spike_sigma * mad_sigma(&residual, |_| true)).max(2e-6);
+    let despiked = despike::despike(&values, limit, options.spike_width.max(1));
+    let clean = despiked.values;
+    let depth_below = |baseline: &[f64]| -> Vec<f64> { baseline.iter().zip(&clean).map(|(b, c)| b - c).collect() };
+
+    // 2. The long-wave trend, then the candidate window.
+    let mut baseline = trend(&clean, block);
+    let mut depth = depth_below(&baseline);
+    let mut noise = mad_sigma(&depth, |i| !despiked.replaced[i]);
+    let mut found = window.or_else(|| window::find_window(positions, &depth, noise));
     // A flat longer than the trend's median span pulls the trend down: take it again with the window
-    // bridged by a straight line, then detect once more.
+    // bridged by a straight line, then look once more.
     if let Some((start, end)) = found {
-        baseline = trend(&bridged(positions, &despiked, start, end), block);
-        depth = depth_from(&baseline);
+        baseline = trend(&bridged(positions, &clean, start, end), block);
+        depth = depth_below(&baseline);
         if window.is_none() {
-            found = detect_window(positions, &depth, noise, threshold).or(found);
+            found = window::find_window(positions, &depth, noise).or(found);
         }
     }
-    // Refine: a local baseline fitted to the unworn flanks, then the window again on the new depth.
+
+    // 3. A local baseline fitted to the unworn flanks, then the window again on the new depth.
+    let mut local: Option<LocalFit> = None;
     for _ in 0..2 {
         let Some((start, end)) = found else { break };
-        let Some(local) = local_baseline(positions, &despiked, start, end, noise) else {
+        let Some(fit) = local_baseline(positions, &clean, start, end, noise) else {
             break;
         };
         let reach = flank_reach(start, end);
         for (i, &x) in positions.iter().enumerate() {
             if x >= start - reach && x <= end + reach {
-                baseline[i] = local(x);
+                baseline[i] = fit.eval(x);
             }
         }
-        depth = depth_from(&baseline);
+        depth = depth_below(&baseline);
+        local = Some(fit);
         if window.is_none() {
-            found = detect_window(positions, &depth, noise, threshold);
+            found = window::find_window(positions, &depth, noise);
         }
     }
-    let window = found.map(|(start, end)| summarise(positions, &depth, start, end));
+
+    // 4. The noise outside the flat, and whether the candidate stands out of it.
+    if let Some((start, end)) = found {
+        let margin = 0.25 * (end - start) + 0.002;
+        let outside =
+            |i: usize| !despiked.replaced[i] && (positions[i] < start - margin || positions[i] > end + margin);
+        noise = mad_sigma(&depth, outside);
+    }
+    let mut refused = None;
+    if let (None, Some(candidate)) = (window, found) {
+        refused = window::reject(positions, &depth, candidate, noise, options);
+        if refused.is_some() {
+            found = None;
+        }
+    }
+    let leverage = |x: f64| local.as_ref().map_or(1.0 / block as f64, |f| f.leverage(x));
+    let window = found.map(|(start, end)| summarise(positions, &depth, start, end, noise, leverage));
     Analysis {
         positions: positions.to_vec(),
-        despiked,
-        baseline,
+        despiked: clean.iter().map(|v| sign * v).collect(),
+        baseline: baseline.iter().map(|v| sign * v).collect(),
         depth,
         noise,
-        spikes,
+        spikes: despiked.count,
         window,
+        refused,
     }
 }
 
-/// `values` with the samples inside [start, end] replaced by the straight line between the samples
-/// just outside it.
-fn bridged(positions: &[f64], values: &[f64], start: f64, end: f64) -> Vec<f64> {
-    let lo = positions.partition_point(|&x| x < start).saturating_sub(1);
-    let hi = positions.partition_point(|&x| x <= end).min(positions.len() - 1);
-    let mut out = values.to_vec();
-    if hi > lo {
-        let (x0, x1, v0, v1) = (positions[lo], positions[hi], values[lo], values[hi]);
-        for i in lo + 1..hi {
-            out[i] = v0 + (v1 - v0) * (positions[i] - x0) / (x1 - x0);
-        }
-    }
-    out
-}
-
-fn summarise(positions: &[f64], depth: &[f64], start: f64, end: f64) -> FlatWindow {
-    let (mut weight, mut moment, mut deepest) = (0.0, 0.0, 0.0f64);
+fn summarise(
+    positions: &[f64],
+    depth: &[f64],
+    start: f64,
+    end: f64,
+    noise: f64,
+    leverage: impl Fn(f64) -> f64,
+) -> FlatWindow {
+    let (mut weight, mut moment, mut deepest) = (0.0, 0.0, (0.0f64, 0.5 * (start + end)));
     for (&x, &d) in positions.iter().zip(depth) {
         if x >= start && x <= end && d > 0.0 {
             weight += d;
             moment += d * x;
-            deepest = deepest.max(d);
+            if d > deepest.0 {
+                deepest = (d, x);
+            }
         }
     }
     let centre = if weight > 0.0 {
@@ -175,222 +218,9 @@ fn summarise(positions: &[f64], depth: &[f64], start: f64, end: f64) -> FlatWind
         start,
         end,
         centre,
-        depth: deepest,
+        depth: deepest.0,
+        depth_uncertainty: noise * (1.0 + leverage(deepest.1)).sqrt(),
     }
-}
-
-/// Replaces isolated spikes by the running median. Returns the cleaned values, the noise σ (1.4826·MAD
-/// of the departures from the median) and the number of points replaced.
-fn despike(values: &[f64], window: usize, k: f64) -> (Vec<f64>, f64, usize) {
-    let median = running_median(values, window);
-    let departures: Vec<f64> = values.iter().zip(&median).map(|(v, m)| (v - m).abs()).collect();
-    let sigma = 1.4826 * median_of(&mut departures.clone());
-    // A floor keeps noise-free data from turning every rounding error into a spike.
-    let limit = (k * sigma).max(2e-6);
-    let mut out = values.to_vec();
-    let mut spikes = 0;
-    for i in 0..values.len() {
-        if departures[i] > limit {
-            out[i] = median[i];
-            spikes += 1;
-        }
-    }
-    (out, sigma, spikes)
-}
-
-fn running_median(values: &[f64], window: usize) -> Vec<f64> {
-    let half = window / 2;
-    let mut buf = Vec::with_capacity(window);
-    (0..values.len())
-        .map(|i| {
-            buf.clear();
-            buf.extend_from_slice(&values[i.saturating_sub(half)..(i + half + 1).min(values.len())]);
-            median_of(&mut buf)
-        })
-        .collect()
-}
-
-fn median_of(values: &mut [f64]) -> f64 {
-    if values.is_empty() {
-        return 0.0;
-    }
-    let mid = values.len() / 2;
-    let (_, m, _) = values.select_nth_unstable_by(mid, f64::total_cmp);
-    *m
-}
-
-/// The long-wave trend: medians of blocks of `block` points, then a median over 11 neighbouring
-/// blocks (so a flat spanning fewer than 5 blocks cannot pull it down), linearly interpolated.
-fn trend(values: &[f64], block: usize) -> Vec<f64> {
-    let n = values.len();
-    let blocks: Vec<(f64, f64)> = (0..n.div_ceil(block))
-        .map(|b| {
-            let (lo, hi) = (b * block, ((b + 1) * block).min(n));
-            ((lo + hi - 1) as f64 / 2.0, median_of(&mut values[lo..hi].to_vec()))
-        })
-        .collect();
-    let levels: Vec<f64> = blocks.iter().map(|b| b.1).collect();
-    let smooth = running_median(&levels, 11.min(levels.len() | 1));
-    (0..n)
-        .map(|i| {
-            let t = i as f64;
-            let k = blocks.partition_point(|b| b.0 < t);
-            if k == 0 {
-                smooth[0]
-            } else if k >= blocks.len() {
-                smooth[blocks.len() - 1]
-            } else {
-                let (t0, t1) = (blocks[k - 1].0, blocks[k].0);
-                smooth[k - 1] + (smooth[k] - smooth[k - 1]) * (t - t0) / (t1 - t0)
-            }
-        })
-        .collect()
-}
-
-/// Finds the flat around the deepest point: the run of points deeper than a low level, with each end
-/// extrapolated to zero depth along its flank.
-fn detect_window(positions: &[f64], depth: &[f64], noise: f64, threshold: f64) -> Option<(f64, f64)> {
-    let smooth = running_median(depth, 5);
-    let (peak, &deepest) = smooth.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1))?;
-    if deepest < threshold {
-        return None;
-    }
-    let level = (3.0 * noise).max(0.02 * deepest);
-    let mut lo = peak;
-    while lo > 0 && smooth[lo - 1] > level {
-        lo -= 1;
-    }
-    let mut hi = peak;
-    while hi + 1 < smooth.len() && smooth[hi + 1] > level {
-        hi += 1;
-    }
-    if hi <= lo {
-        return None;
-    }
-    let upper = 0.35 * deepest;
-    let outside_lo = positions[lo.saturating_sub(1)];
-    let outside_hi = positions[(hi + 1).min(positions.len() - 1)];
-    let start = flank_root(positions, &smooth, lo, peak, level, upper, 1.0).unwrap_or(outside_lo);
-    let end = flank_root(positions, &smooth, peak, hi, level, upper, -1.0).unwrap_or(outside_hi);
-    // Each end lies outside the run above the level, and no further out than the run is long.
-    let run = positions[hi] - positions[lo];
-    let start = start.clamp(positions[lo] - run, positions[lo]);
-    let end = end.clamp(positions[hi], positions[hi] + run);
-    (end > start).then_some((start, end))
-}
-
-/// Where the flank between indices `a..=b` reaches zero depth: fits depth = A·|x − x0|^p for
-/// p ∈ {1/2, 1, 2} (the new flat's crown corner, a kink, a rounded worn end) to the flank points between
-/// `lower` and `upper`, through the linearisation depth^(1/p) = c·(x − x0), and keeps the best fit whose
-/// slope has the flank's sign (`rising`: +1 on the leading flank, −1 on the trailing one).
-fn flank_root(
-    positions: &[f64],
-    depth: &[f64],
-    a: usize,
-    b: usize,
-    lower: f64,
-    upper: f64,
-    rising: f64,
-) -> Option<f64> {
-    let points: Vec<(f64, f64)> = (a..=b)
-        .filter(|&i| depth[i] > lower && depth[i] < upper)
-        .map(|i| (positions[i], depth[i]))
-        .collect();
-    if points.len() < 3 {
-        return None;
-    }
-    let mut best: Option<(f64, f64)> = None;
-    for p in [0.5, 1.0, 2.0] {
-        let lin: Vec<(f64, f64)> = points.iter().map(|&(x, d)| (x, d.powf(1.0 / p))).collect();
-        let Some((slope, intercept)) = line_fit(&lin) else {
-            continue;
-        };
-        if slope.is_nan() || slope * rising <= 0.0 {
-            continue;
-        }
-        let root = -intercept / slope;
-        let error: f64 = points
-            .iter()
-            .map(|&(x, d)| {
-                let model = (slope * x + intercept).max(0.0).powf(p);
-                (model - d).powi(2)
-            })
-            .sum();
-        if best.is_none_or(|(_, e)| error < e) {
-            best = Some((root, error));
-        }
-    }
-    best.map(|(root, _)| root)
-}
-
-fn line_fit(points: &[(f64, f64)]) -> Option<(f64, f64)> {
-    let n = points.len() as f64;
-    let (sx, sy) = points.iter().fold((0.0, 0.0), |(a, b), &(x, y)| (a + x, b + y));
-    let (mx, my) = (sx / n, sy / n);
-    let (mut sxx, mut sxy) = (0.0, 0.0);
-    for &(x, y) in points {
-        sxx += (x - mx) * (x - mx);
-        sxy += (x - mx) * (y - my);
-    }
-    (sxx > 0.0).then(|| {
-        let slope = sxy / sxx;
-        (slope, my - slope * mx)
-    })
-}
-
-/// How far beside the window the unworn flanks are taken: three quarters of the window, at least
-/// 22.5 mm, so that a short flat still gets a baseline over a stretch longer than the long-wave noise.
-fn flank_reach(start: f64, end: f64) -> f64 {
-    (end - start).max(0.03) * 0.75
-}
-
-/// A quadratic fitted to the unworn flanks on both sides of the window (excluding points more than 3σ
-/// off, twice), evaluated anywhere. `None` when the flanks hold too few points.
-fn local_baseline(positions: &[f64], values: &[f64], start: f64, end: f64, noise: f64) -> Option<impl Fn(f64) -> f64> {
-    let reach = flank_reach(start, end);
-    let gap = 0.002;
-    let mut points: Vec<(f64, f64)> = positions
-        .iter()
-        .zip(values)
-        .filter(|&(&x, _)| (x >= start - reach && x <= start - gap) || (x >= end + gap && x <= end + reach))
-        .map(|(&x, &v)| (x, v))
-        .collect();
-    let centre = 0.5 * (start + end);
-    let mut coefficients = None;
-    for _ in 0..3 {
-        if points.len() < 6 {
-            return None;
-        }
-        let c = quadratic_fit(&points, centre)?;
-        coefficients = Some(c);
-        let eval = |x: f64| c[0] + c[1] * (x - centre) + c[2] * (x - centre).powi(2);
-        let limit = 3.0 * noise.max(1e-7);
-        let kept: Vec<(f64, f64)> = points
-            .iter()
-            .copied()
-            .filter(|&(x, v)| (v - eval(x)).abs() <= limit)
-            .collect();
-        if kept.len() == points.len() {
-            break;
-        }
-        points = kept;
-    }
-    let c = coefficients?;
-    Some(move |x: f64| c[0] + c[1] * (x - centre) + c[2] * (x - centre).powi(2))
-}
-
-/// Least-squares c0 + c1·(x − centre) + c2·(x − centre)² through `points`.
-pub(super) fn quadratic_fit(points: &[(f64, f64)], centre: f64) -> Option<[f64; 3]> {
-    let mut a = Matrix3::zeros();
-    let mut b = Vector3::zeros();
-    for &(x, v) in points {
-        let t = x - centre;
-        let row = Vector3::new(1.0, t, t * t);
-        a += row * row.transpose();
-        b += row * v;
-    }
-    let c = a.lu().solve(&b)?;
-    Some([c[0], c[1], c[2]])
 }
 
 #[cfg(test)]

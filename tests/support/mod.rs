@@ -2,5 +2,6 @@
 #![allow(dead_code)]
 
 pub mod explorer;
+pub mod real_exports;
 pub mod reconstruction_ui;
 pub mod roughness;

@@ -5,7 +5,7 @@ use crate::reconstruction::bspline::{EndCondition, KnotRule};
 use crate::reconstruction::detect::{DetectOptions, FlatSign};
 use crate::reconstruction::format::{ColumnOptions, LengthUnit};
 use crate::reconstruction::pipeline::ReconstructOptions;
-use crate::units::{m_to_mm, mm_to_m};
+use crate::units::{m_to_mm, m_to_um, mm_to_m, um_to_m};
 
 /// The rows of the settings grid.
 pub fn grid(ui: &mut egui::Ui, options: &mut ReconstructOptions, columns: &mut ColumnOptions) {
@@ -76,21 +76,8 @@ pub fn grid(ui: &mut egui::Ui, options: &mut ReconstructOptions, columns: &mut C
 fn detect_settings_ui(ui: &mut egui::Ui, d: &mut DetectOptions) {
     setting(
         ui,
-        "Despike window",
-        "Points in the running median that spikes are measured against (odd)",
-        |ui| {
-            ui.add(
-                egui::DragValue::new(&mut d.despike_window)
-                    .range(3..=101)
-                    .suffix(" points"),
-            )
-        },
-    );
-    d.despike_window |= 1;
-    setting(
-        ui,
         "Spike threshold",
-        "A point departing this many noise σ from the running median is a spike",
+        "A point departing this many noise σ from robust lines through its left and its right neighbours is a spike",
         |ui| {
             ui.add(
                 egui::DragValue::new(&mut d.spike_sigma)
@@ -102,8 +89,14 @@ fn detect_settings_ui(ui: &mut egui::Ui, d: &mut DetectOptions) {
     );
     setting(
         ui,
+        "Spike width",
+        "Widest spike; a wider run of departing points is kept as a feature of the wheel",
+        |ui| ui.add(egui::DragValue::new(&mut d.spike_width).range(1..=10).suffix(" points")),
+    );
+    setting(
+        ui,
         "Detection threshold",
-        "A flat must be deeper than this many noise σ …",
+        "A flat must be deeper than this many noise σ (the residual's σ outside the flat) …",
         |ui| {
             ui.add(
                 egui::DragValue::new(&mut d.detect_sigma)
@@ -113,8 +106,8 @@ fn detect_settings_ui(ui: &mut egui::Ui, d: &mut DetectOptions) {
             )
         },
     );
-    let mut min_depth_um = d.min_depth * 1e6;
-    setting(ui, "Minimum depth", "… and deeper than this", |ui| {
+    let mut min_depth_um = m_to_um(d.min_depth);
+    setting(ui, "Minimum depth", "… and deeper than this …", |ui| {
         ui.add(
             egui::DragValue::new(&mut min_depth_um)
                 .range(0.1..=1000.0)
@@ -122,7 +115,13 @@ fn detect_settings_ui(ui: &mut egui::Ui, d: &mut DetectOptions) {
                 .suffix(" µm"),
         )
     });
-    d.min_depth = min_depth_um * 1e-6;
+    d.min_depth = um_to_m(min_depth_um);
+    setting(
+        ui,
+        "Minimum extent",
+        "… over at least this many consecutive points deeper than 40 % of its depth",
+        |ui| ui.add(egui::DragValue::new(&mut d.min_points).range(1..=100).suffix(" points")),
+    );
     let mut block_mm = m_to_mm(d.trend_block);
     setting(
         ui,

@@ -51,7 +51,12 @@ pub fn parse_instrument(bytes: &[u8], source: &str) -> Result<Trace, ParseError>
         let (pos_unit, dev_unit) = match units {
             Some(u) => u,
             None if t.starts_with('[') => {
-                units = Some(parse_units(t, source, n)?);
+                let (pos_unit, dev_unit, undecoded) = parse_units(t, source, n)?;
+                if undecoded {
+                    let text = format!("units '{}' not decoded; read as [mm] [µm]", clip(t));
+                    warnings.add(n, &text);
+                }
+                units = Some((pos_unit, dev_unit));
                 continue;
             }
             None => {
@@ -194,14 +199,22 @@ fn header_field(h: &mut InstrumentHeader, key: &str, value: &str, line: usize, w
     false
 }
 
-fn parse_units(t: &str, file: &str, line: usize) -> Result<(LengthUnit, LengthUnit), ParseError> {
+/// The two units of the units line, and whether the deviation's was an undecoded µ ("[mm] [?m]", see
+/// [`LengthUnit::is_undecoded_micro`]). A unit that reads as something else ("[mm] [in]") is refused: reading
+/// it as µm would be a silent error, not a decoding repair.
+fn parse_units(t: &str, file: &str, line: usize) -> Result<(LengthUnit, LengthUnit, bool), ParseError> {
     let labels: Vec<&str> = t.split('[').skip(1).filter_map(|p| p.split(']').next()).collect();
-    match labels[..] {
-        [p, d] => match (LengthUnit::from_label(p), LengthUnit::from_label(d)) {
-            (Some(p), Some(d)) => Ok((p, d)),
-            _ => LineProblem::BadUnits(clip(t)).at(file, line),
-        },
-        _ => LineProblem::BadUnits(clip(t)).at(file, line),
+    let bad = || LineProblem::BadUnits(clip(t)).at(file, line);
+    let [p, d] = labels[..] else {
+        return bad();
+    };
+    let Some(position) = LengthUnit::from_label(p) else {
+        return bad();
+    };
+    match LengthUnit::from_label(d) {
+        Some(deviation) => Ok((position, deviation, false)),
+        None if LengthUnit::is_undecoded_micro(d) => Ok((position, LengthUnit::Micrometre, true)),
+        None => bad(),
     }
 }
 

@@ -1,4 +1,5 @@
-//! Wheel roughness (out-of-roundness) files: the measuring instrument's export and plain text columns.
+//! Wheel roughness (out-of-roundness) files: the measuring instrument's export, plain text columns and Excel
+//! workbooks.
 //!
 //! Everything leaves this module in metres. A trace's positions are finite and strictly increasing or strictly
 //! decreasing (a wheel measured the other way round); they are never reordered here, because a silent reorder would
@@ -8,12 +9,14 @@
 mod columns;
 mod instrument;
 mod text;
+mod workbook;
 
 use thiserror::Error;
 
 pub use columns::parse_columns;
 pub use instrument::{parse_instrument, write_instrument};
 use text::{clip, section};
+pub use workbook::{XLSX_MAGIC, parse_workbook};
 
 /// Larger inputs are refused: one revolution is ~40 kB, so 64 MiB is a wrong file, not a big wheel.
 pub const MAX_FILE_BYTES: usize = 64 * 1024 * 1024;
@@ -38,15 +41,26 @@ impl LengthUnit {
         }
     }
 
-    /// Reads a unit label. "?m" and the like are a µ lost by a code-page conversion: the only unit ending in m
-    /// with one odd character before it.
+    /// Reads a unit label. The µ arrives in the code page of the PC that wrote the file: Windows-1252/Latin-1
+    /// (`B5`) and UTF-8 (`C2 B5`, or the Greek mu `CE BC`) decode to µ or μ; GBK (`A6 CC`) to μ when the file is
+    /// read as GBK and to "¦Ì" when read as Windows-1252; "Âµ" is UTF-8 read once as Windows-1252.
     pub(super) fn from_label(label: &str) -> Option<Self> {
         match label.trim().to_lowercase().as_str() {
             "m" => Some(Self::Metre),
             "mm" => Some(Self::Millimetre),
-            "µm" | "μm" | "um" | "?m" | "\u{fffd}m" | "âµm" => Some(Self::Micrometre),
+            "µm" | "μm" | "um" | "¦ìm" | "âµm" => Some(Self::Micrometre),
             _ => None,
         }
+    }
+
+    /// A label of the shape "?m" whose prefix did not survive a code-page conversion (one to four characters,
+    /// none an ASCII letter or digit): it can only have been µm. "nm" or "km" are not this shape.
+    pub(super) fn is_undecoded_micro(label: &str) -> bool {
+        let Some(prefix) = label.trim().strip_suffix('m') else {
+            return false;
+        };
+        let count = prefix.chars().count();
+        (1..=4).contains(&count) && !prefix.chars().any(|c| c.is_ascii_alphanumeric() || c.is_whitespace())
     }
 }
 
@@ -130,6 +144,15 @@ pub enum ParseError {
         count: usize,
         lateral: Option<f64>,
     },
+    #[error("{file} is not a readable .xlsx workbook: {reason}")]
+    Workbook { file: String, reason: String },
+    /// A problem on a row of a workbook's first sheet (rows count as the sheet numbers them).
+    #[error("{file}, row {row}: {problem}")]
+    Row {
+        file: String,
+        row: usize,
+        problem: LineProblem,
+    },
     /// One variant for every problem on a line, so a caller can point at the line without knowing the problem.
     #[error("{file}, line {line}: {problem}")]
     Line {
@@ -191,8 +214,12 @@ pub(super) fn too_few(file: &str, count: usize, lateral: Option<f64>) -> ParseEr
     }
 }
 
-/// Detects the format ([HEADER] or [MeasurementData] as the first non-blank line → instrument) and parses.
+/// Detects the format (a zip archive → .xlsx workbook; [HEADER] or [MeasurementData] as the first non-blank
+/// line → instrument; else plain columns) and parses.
 pub fn parse_auto(bytes: &[u8], source: &str, options: &ColumnOptions) -> Result<Vec<Trace>, ParseError> {
+    if bytes.starts_with(XLSX_MAGIC) {
+        return parse_workbook(bytes, source, options).map(|t| vec![t]);
+    }
     let head = &bytes[..bytes.len().min(4096)];
     let head = head.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(head);
     let mut lines = head.split(|&b| b == b'\n' || b == b'\r').map(<[u8]>::trim_ascii);

@@ -1,4 +1,5 @@
-//! Lines and numbers as the files write them: line splitting, UTF-8 / Windows-1252 decoding, decimal commas.
+//! Lines and numbers as the files write them: line splitting, UTF-8 / Windows-1252 / GBK decoding, decimal
+//! commas.
 
 use std::borrow::Cow;
 
@@ -12,8 +13,9 @@ pub(super) struct Line<'a> {
     pub(super) terminated: bool,
 }
 
-/// Splits into lines (LF, CRLF or lone CR) and decodes each: UTF-8 where valid, else Windows-1252, the code page
-/// the instrument writes. Control bytes other than TAB mean the input is not text.
+/// Splits into lines (LF, CRLF or lone CR) and decodes each: UTF-8 where valid, else the file's legacy code page:
+/// GBK when its units line writes the µ as GBK does (`A6 CC`), else Windows-1252, the code page the instrument
+/// writes on European PCs. Control bytes other than TAB mean the input is not text.
 pub(super) fn split_lines<'a>(bytes: &'a [u8], file: &str) -> Result<Vec<Line<'a>>, ParseError> {
     if bytes.len() > MAX_FILE_BYTES {
         return Err(ParseError::TooLarge {
@@ -38,6 +40,7 @@ pub(super) fn split_lines<'a>(bytes: &'a [u8], file: &str) -> Result<Vec<Line<'a
             byte: bytes[at],
         });
     }
+    let gbk = is_gbk(bytes);
     let mut lines = Vec::with_capacity(breaks + 1);
     for (i, raw) in bytes.split(|&b| b == eol).enumerate() {
         let (number, terminated) = (i + 1, i < breaks);
@@ -52,6 +55,11 @@ pub(super) fn split_lines<'a>(bytes: &'a [u8], file: &str) -> Result<Vec<Line<'a
         };
         let text = match std::str::from_utf8(raw) {
             Ok(s) => Cow::Borrowed(s),
+            Err(_) if gbk => encoding_rs::GBK.decode_without_bom_handling(raw).0,
+            // A units line is never skipped for its µ: a byte no code page here defines becomes U+FFFD there.
+            Err(_) if raw.starts_with(b"[") && raw.trim_ascii_end().ends_with(b"]") => {
+                Cow::Owned(decode_cp1252(raw).unwrap_or_else(|_| String::from_utf8_lossy(raw).into_owned()))
+            }
             Err(_) => Cow::Owned(decode_cp1252(raw).map_err(not_text)?),
         };
         lines.push(Line {
@@ -61,6 +69,15 @@ pub(super) fn split_lines<'a>(bytes: &'a [u8], file: &str) -> Result<Vec<Line<'a
         });
     }
     Ok(lines)
+}
+
+/// The GBK (GB2312) µ, `A6 CC`, as the deviation unit: `[A6 CC m]`. The units line is the one place where every
+/// export writes a non-ASCII character, so it tells the code page of the whole file.
+pub(super) const GBK_MICRO_UNIT: &[u8] = b"[\xA6\xCCm]";
+
+fn is_gbk(bytes: &[u8]) -> bool {
+    let head = &bytes[..bytes.len().min(64 * 1024)];
+    head.windows(GBK_MICRO_UNIT.len()).any(|w| w == GBK_MICRO_UNIT)
 }
 
 /// Windows-1252 0x80–0x9F; the five bytes the code page leaves undefined decode to C1 controls and count as binary.
