@@ -1,11 +1,17 @@
 //! Speed of the reconstruction: 10 sections × 2,890 points, read + detect + align + reconstruct +
-//! evaluate on a 500 × 100 grid (target < 50 ms), and its stages.
+//! evaluate on a 500 × 100 grid (target < 50 ms), and its stages; and the same on 10 real-style exports of
+//! 2,900 points (4–7 µm noise, 10–90 spikes each, every µ encoding).
 
+#[path = "../tests/support/real_exports.rs"]
+#[allow(dead_code)]
+mod real_exports;
 #[path = "../tests/support/roughness.rs"]
+#[allow(dead_code)]
 mod roughness;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use roughness::{MeasurementPlan, write_measurement};
+use real_exports::{flat_set, write_set};
+use roughness::{MeasurementPlan, Noise, write_measurement};
 use std::hint::black_box;
 use wheelflat::geometry::{FlatParams, FlatSurface};
 use wheelflat::reconstruction::format::{ColumnOptions, parse_auto};
@@ -57,6 +63,18 @@ fn reconstruction_benches(c: &mut Criterion) {
     });
     c.bench_function("reconstruction/whole_pipeline_from_bytes", |b| {
         b.iter(|| reconstruct(&parse(black_box(&files)), &options).unwrap())
+    });
+
+    let mut rng = Noise::new(11);
+    let set = flat_set(0.363e-3, &[0, 8, 9], &mut rng);
+    let real_dir = tempfile::tempdir().unwrap();
+    let (real_paths, _) = write_set(&set, real_dir.path(), &mut rng);
+    let real: Vec<(String, Vec<u8>)> = real_paths
+        .iter()
+        .map(|p| (p.display().to_string(), std::fs::read(p).unwrap()))
+        .collect();
+    c.bench_function("reconstruction/real_style_10x2900_from_bytes", |b| {
+        b.iter(|| reconstruct(&parse(black_box(&real)), &options).unwrap())
     });
 }
 

@@ -3,6 +3,7 @@
 //! and the detection and spline settings, reconstruct the surface in the background, see it in 3D with
 //! every warning, and move the parameter sliders to the fitted model.
 
+mod results;
 mod settings;
 mod table;
 
@@ -12,15 +13,15 @@ use super::session::{Level, Session};
 use super::view3d::View3d;
 use crate::geometry::mesh::{Mesh, MeshOptions, flat_mesh};
 use crate::io::roughness::load_sections;
-use crate::io::surface_export::write_surface;
 use crate::reconstruction::detect::{Analysis, DetectOptions};
-use crate::reconstruction::fit::{ModelFit, fit_model};
+use crate::reconstruction::fit::ModelFit;
 use crate::reconstruction::format::ColumnOptions;
-use crate::reconstruction::pipeline::{ReconstructOptions, Reconstruction, SectionInput, analyse_section, reconstruct};
+use crate::reconstruction::pipeline::{
+    AnalysedSection, ReconstructOptions, Reconstruction, SectionInput, analyse_section, reconstruct_analysed,
+};
 use crate::units::{m_to_mm, mm_to_m};
 use eframe::egui_wgpu;
 use egui::RichText;
-use egui_plot::{Legend, Line, Plot, VLine};
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -28,13 +29,15 @@ use std::sync::Arc;
 struct Row {
     input: SectionInput,
     analysis: Analysis,
+    /// The settings `analysis` was made with: a reconstruction reuses it while they are current.
+    detect: DetectOptions,
     /// What reading the section noted.
     notes: Vec<String>,
     include: bool,
 }
 
 type SettingsKey = (f64, Vec<(bool, Option<bool>, Option<(f64, f64)>, String)>);
-type Loaded = (Vec<(SectionInput, Analysis, Vec<String>)>, Vec<String>);
+type Loaded = (DetectOptions, Vec<(SectionInput, Analysis, Vec<String>)>, Vec<String>);
 type Reconstructed = (u64, Result<(Arc<Reconstruction>, Arc<Mesh>), String>);
 /// Each section (by source) measured again with these detection settings.
 type Reanalysed = (DetectOptions, Vec<(String, Result<(Analysis, Vec<String>), String>)>);
@@ -98,7 +101,7 @@ impl ReconstructionWorkspace {
                     Err(e) => warnings.push(format!("{e}; skipped")),
                 }
             }
-            (analysed, warnings)
+            (detect, analysed, warnings)
         });
         self.loading.push(task);
     }
@@ -106,14 +109,20 @@ impl ReconstructionWorkspace {
     fn start_reconstruction(&mut self, ctx: &egui::Context, session: &Session) {
         let spacing = mm_to_m(self.spacing_mm);
         // Sections keep their place across the tread when others are left out.
-        let inputs: Vec<SectionInput> = self
+        // Each row's analysis as the table shows it, unless the settings changed since (then the worker measures
+        // the section again); its notes are the row's own, so they are not repeated.
+        let detect = self.options.detect;
+        let sections: Vec<(SectionInput, Option<Analysis>)> = self
             .rows
             .iter()
             .enumerate()
             .filter(|(_, r)| r.include)
-            .map(|(j, r)| SectionInput {
-                lateral: r.input.lateral.or(Some(j as f64 * spacing)),
-                ..r.input.clone()
+            .map(|(j, r)| {
+                let input = SectionInput {
+                    lateral: r.input.lateral.or(Some(j as f64 * spacing)),
+                    ..r.input.clone()
+                };
+                (input, (r.detect == detect).then(|| r.analysis.clone()))
             })
             .collect();
         let options = ReconstructOptions {
@@ -125,7 +134,21 @@ impl ReconstructionWorkspace {
         let generation = self.generation;
         self.reconstructing.start(ctx, move || {
             let result = (|| {
-                let recon = reconstruct(&inputs, &options).map_err(|e| e.to_string())?;
+                let analysed = sections
+                    .into_iter()
+                    .map(|(input, analysis)| {
+                        let analysis = match analysis {
+                            Some(a) => a,
+                            None => analyse_section(&input, &options.detect).map_err(|e| e.to_string())?.0,
+                        };
+                        Ok(AnalysedSection {
+                            input,
+                            analysis,
+                            notes: Vec::new(),
+                        })
+                    })
+                    .collect::<Result<Vec<_>, String>>()?;
+                let recon = reconstruct_analysed(analysed, &options).map_err(|e| e.to_string())?;
                 let mesh_options = MeshOptions {
                     nx: 160,
                     ny: 80,
@@ -168,11 +191,12 @@ impl ReconstructionWorkspace {
         });
         for result in arrived {
             match result {
-                Ok((loaded, warnings)) => {
+                Ok((detect, loaded, warnings)) => {
                     let count = loaded.len();
                     self.rows.extend(loaded.into_iter().map(|(input, analysis, notes)| Row {
                         input,
                         analysis,
+                        detect,
                         notes,
                         include: true,
                     }));
@@ -200,7 +224,7 @@ impl ReconstructionWorkspace {
                         continue;
                     };
                     match result {
-                        Ok((analysis, notes)) => (row.analysis, row.notes) = (analysis, notes),
+                        Ok((analysis, notes)) => (row.analysis, row.detect, row.notes) = (analysis, detect, notes),
                         Err(e) => row.notes = vec![e],
                     }
                 }
@@ -295,7 +319,7 @@ impl ReconstructionWorkspace {
         let mut swap = None;
         egui::Grid::new("sections table")
             .striped(true)
-            .num_columns(9)
+            .num_columns(10)
             .show(ui, |ui| {
                 for h in [
                     "use",
@@ -304,6 +328,7 @@ impl ReconstructionWorkspace {
                     "direction",
                     "flat window (mm)",
                     "depth",
+                    "noise",
                     "",
                     "aligned",
                     "notes",
@@ -348,11 +373,7 @@ impl ReconstructionWorkspace {
                         .on_hover_text("Tracing direction: detected (auto), or forced");
                     row.input.reversed = [None, Some(false), Some(true)][direction];
                     table::window_ui(ui, row, j);
-                    ui.label(
-                        row.analysis
-                            .window
-                            .map_or("no flat".into(), |w| format!("{:.3} mm", m_to_mm(w.depth))),
-                    );
+                    table::depth_ui(ui, &row.analysis);
                     ui.horizontal(|ui| {
                         if j > 0 && ui.small_button("up").clicked() {
                             swap = Some((j - 1, j));
@@ -390,7 +411,7 @@ impl ReconstructionWorkspace {
                 if old.2 != new.2
                     && let Ok((analysis, _)) = analyse_section(&row.input, &self.options.detect)
                 {
-                    row.analysis = analysis;
+                    (row.analysis, row.detect) = (analysis, self.options.detect);
                 }
             }
         }
@@ -441,123 +462,6 @@ impl ReconstructionWorkspace {
             .show(ui, |ui| {
                 for w in all {
                     ui.label(RichText::new(w).color(ui.visuals().warn_fg_color));
-                }
-            });
-    }
-
-    fn trace_plot(&self, ui: &mut egui::Ui) {
-        let Some(row) = self.rows.get(self.selected) else {
-            return;
-        };
-        let a = &row.analysis;
-        let points = |values: &[f64]| -> Vec<[f64; 2]> {
-            a.positions
-                .iter()
-                .zip(values)
-                .map(|(&x, &v)| [m_to_mm(x), v * 1e6])
-                .collect()
-        };
-        Plot::new("trace")
-            .height(200.0)
-            .legend(Legend::default())
-            .x_axis_label("position, mm")
-            .y_axis_label("deviation, µm")
-            .show(ui, |plot_ui| {
-                plot_ui.line(Line::new("trace (despiked)", points(&a.despiked)));
-                plot_ui.line(Line::new("baseline", points(&a.baseline)).style(egui_plot::LineStyle::dashed_loose()));
-                if let Some(w) = a.window {
-                    plot_ui.vline(VLine::new("flat start", m_to_mm(w.start)));
-                    plot_ui.vline(VLine::new("flat end", m_to_mm(w.end)));
-                }
-            });
-    }
-
-    fn results_ui(&mut self, ui: &mut egui::Ui, session: &mut Session) {
-        ui.horizontal(|ui| {
-            let enough =
-                self.rows.iter().filter(|r| r.include).count() >= crate::reconstruction::pipeline::MIN_SECTIONS;
-            if ui.add_enabled(enough, egui::Button::new("Reconstruct")).clicked() {
-                self.start_reconstruction(ui.ctx(), session);
-            }
-            if self.reconstructing.busy() {
-                ui.spinner();
-            }
-            let current = self.result.is_some() && !self.stale();
-            let can_fit = current && !self.fitting.busy();
-            if ui
-                .add_enabled(can_fit, egui::Button::new("Fit model"))
-                .on_hover_text("Fit d, α, β, γ and move the sliders there")
-                .clicked()
-                && let Some(recon) = self.result.clone()
-            {
-                // The wheel the surface was reconstructed for; the rail head as the sliders say.
-                let (rw, rr) = (
-                    crate::geometry::FlatGeometry::wheel_radius(&*recon),
-                    session.params.rail_radius,
-                );
-                let generation = self.result_generation;
-                self.fitting.start(ui.ctx(), move || {
-                    (generation, fit_model(&recon, rw, rr).map_err(|e| e.to_string()))
-                });
-            }
-            if self.fitting.busy() {
-                ui.spinner();
-            }
-            if ui
-                .add_enabled(current, egui::Button::new("Export surface"))
-                .on_hover_text("Writes the surface to the export file: .csv (depth map), .stl or .obj (mesh, mm)")
-                .clicked()
-                && let Some(recon) = self.result.clone()
-            {
-                let path = PathBuf::from(&session.settings.export_path);
-                session
-                    .jobs
-                    .spawn("export surface", move || match write_surface(&recon, &path) {
-                        Ok(()) => super::jobs::Outcome::Wrote(path),
-                        Err(e) => super::jobs::Outcome::Failed(e.to_string()),
-                    });
-            }
-        });
-        let Some(r) = &self.result else { return };
-        if self.stale() {
-            ui.label(
-                RichText::new("The sections changed since this surface was made: reconstruct again.")
-                    .color(ui.visuals().warn_fg_color),
-            );
-        }
-        egui::Grid::new("reconstruction results")
-            .num_columns(2)
-            .striped(true)
-            .show(ui, |ui| {
-                let mut row = |name: &str, value: String| {
-                    ui.label(name);
-                    ui.label(value);
-                    ui.end_row();
-                };
-                let with_flat = r.sections.iter().filter(|s| s.window.is_some()).count();
-                row("sections with a flat", format!("{with_flat} of {}", r.sections.len()));
-                row("max depth", format!("{:.4} mm", m_to_mm(r.max_depth)));
-                row("length", format!("{:.2} mm", m_to_mm(r.length)));
-                row("width", format!("{:.2} mm", m_to_mm(r.width)));
-                row("removed volume", format!("{:.2} mm³", r.volume * 1e9));
-                row("residual at the data", format!("{:.2e} mm", m_to_mm(r.residual_max)));
-                row(
-                    "with Hartley–Judd knots",
-                    format!("{:.2e} mm", m_to_mm(r.residual_max_hartley_judd)),
-                );
-                if let Some(f) = &self.fit {
-                    row(
-                        "fitted model",
-                        format!(
-                            "stage {}: d = {:.4} mm, α = {:.3}, β = {:.3}, γ = {:.3} (rms {:.4} mm)",
-                            f.stage.numeral(),
-                            m_to_mm(f.params.depth),
-                            f.params.alpha,
-                            f.params.beta,
-                            f.params.gamma,
-                            m_to_mm(f.rms)
-                        ),
-                    );
                 }
             });
     }

@@ -1,6 +1,8 @@
 //! `wheelflat reconstruct`: a flat surface from measured roughness files, its size and depth, and
 //! optionally the analytical model fitted to it.
 
+mod report;
+
 use crate::geometry::Parameter;
 use crate::geometry::params::check;
 use crate::io::roughness::load_section_files;
@@ -9,10 +11,10 @@ use crate::reconstruction::bspline::{EndCondition, KnotRule};
 use crate::reconstruction::detect::{DetectOptions, FlatSign};
 use crate::reconstruction::fit::fit_model;
 use crate::reconstruction::format::{ColumnOptions, LengthUnit};
-use crate::reconstruction::pipeline::{ReconstructOptions, Reconstruction, SectionInput, reconstruct};
-use crate::units::{m_to_mm, mm_to_m};
+use crate::reconstruction::pipeline::{ReconstructOptions, SectionInput, reconstruct};
+use crate::units::{m_to_um, mm_to_m, um_to_m};
 use clap::{Args, ValueEnum};
-use serde_json::json;
+use report::Report;
 use std::io::Write;
 use std::path::PathBuf;
 
@@ -59,15 +61,22 @@ pub struct ReconstructArgs {
     /// Sign of a flat in the files' deviation column.
     #[arg(long = "flat-sign", value_enum, default_value_t = Sign::Negative)]
     pub flat_sign: Sign,
-    /// A point departing this many noise σ from the running median is a spike.
+    /// A point departing this many noise σ from the median levels of its left and of its right neighbours
+    /// (both, the same way) is a spike.
     #[arg(long = "spike-sigma", value_name = "K", default_value_t = DetectOptions::default().spike_sigma)]
     pub spike_sigma: f64,
-    /// A flat must be deeper than this many noise σ …
+    /// Widest spike, points; a wider run of departing points is kept as a feature of the wheel.
+    #[arg(long = "spike-width", value_name = "N", default_value_t = DetectOptions::default().spike_width)]
+    pub spike_width: usize,
+    /// A flat must be deeper than this many noise σ (σ of the detrended record outside the flat) …
     #[arg(long = "detect-sigma", value_name = "K", default_value_t = DetectOptions::default().detect_sigma)]
     pub detect_sigma: f64,
-    /// … and deeper than this, µm.
-    #[arg(long = "min-depth-um", value_name = "D", default_value_t = DetectOptions::default().min_depth * 1e6)]
+    /// … and deeper than this, µm …
+    #[arg(long = "min-depth-um", value_name = "D", default_value_t = m_to_um(DetectOptions::default().min_depth))]
     pub min_depth_um: f64,
+    /// … over at least this many consecutive points deeper than 40 % of its depth.
+    #[arg(long = "min-points", value_name = "N", default_value_t = DetectOptions::default().min_points)]
+    pub min_points: usize,
     /// Set a file's flat window by hand: N:START:END (N: 1-based place among the FILE arguments, counting
     /// files that fail to load; START, END: positions in mm); repeatable.
     #[arg(long, value_name = "N:START:END")]
@@ -191,37 +200,33 @@ pub fn run(args: &ReconstructArgs, out: &mut dyn Write) -> anyhow::Result<()> {
             "{name} {value} is not a positive number"
         );
     }
+    for (name, value) in [("--spike-width", args.spike_width), ("--min-points", args.min_points)] {
+        anyhow::ensure!((1..=100).contains(&value), "{name} {value} is outside 1 … 100 points");
+    }
     options.detect.spike_sigma = args.spike_sigma;
+    options.detect.spike_width = args.spike_width;
     options.detect.detect_sigma = args.detect_sigma;
-    options.detect.min_depth = args.min_depth_um * 1e-6;
+    options.detect.min_depth = um_to_m(args.min_depth_um);
+    options.detect.min_points = args.min_points;
     let recon = reconstruct(&sections, &options)?;
     warnings.extend(recon.warnings.iter().cloned());
     for s in &recon.sections {
         warnings.extend(s.warnings.iter().map(|w| format!("{}: {w}", s.source)));
     }
     let fit = if args.fit {
-        let fit = fit_model(&recon, options.wheel_radius, mm_to_m(args.rail_radius_mm))?;
-        Some(json!({
-            "depth_mm": m_to_mm(fit.params.depth),
-            "alpha": fit.params.alpha,
-            "beta": fit.params.beta,
-            "gamma": fit.params.gamma,
-            "stage": fit.stage.numeral(),
-            "rms_mm": m_to_mm(fit.rms),
-            "lateral_offset_mm": m_to_mm(fit.lateral_offset),
-        }))
+        Some(fit_model(&recon, options.wheel_radius, mm_to_m(args.rail_radius_mm))?)
     } else {
         None
     };
     if let Some(path) = &args.out {
         write_surface(&recon, path)?;
     }
-    let report = report(&recon, options.spacing, fit, &warnings);
+    let report = Report::new(&recon, options.spacing, fit.as_ref(), &warnings);
     if args.json {
         serde_json::to_writer_pretty(&mut *out, &report)?;
         writeln!(out)?;
     } else {
-        write_text(out, &report)?;
+        report.write_text(out)?;
     }
     // Problems go to stderr as warnings, so that stdout stays machine-readable.
     for w in &warnings[printed..] {
@@ -290,112 +295,4 @@ fn parse_window(spec: &str, files: usize) -> anyhow::Result<(usize, f64, f64)> {
         "--window '{spec}': START must be below END"
     );
     Ok((n, start, end))
-}
-
-fn report(
-    recon: &Reconstruction,
-    spacing: f64,
-    fit: Option<serde_json::Value>,
-    warnings: &[String],
-) -> serde_json::Value {
-    let per_section: Vec<serde_json::Value> = recon
-        .sections
-        .iter()
-        .map(|s| {
-            json!({
-                "source": s.source,
-                "lateral_mm": m_to_mm(s.lateral),
-                "reversed": s.reversed,
-                "flat": s.window.map(|w| json!({
-                    "start_mm": m_to_mm(w.start),
-                    "end_mm": m_to_mm(w.end),
-                    "length_mm": m_to_mm(w.length()),
-                    "depth_mm": m_to_mm(w.depth),
-                })),
-                "noise_um": s.noise * 1e6,
-                "spikes": s.spikes,
-            })
-        })
-        .collect();
-    let lateral_span = recon
-        .sections
-        .iter()
-        .map(|s| s.lateral)
-        .fold(f64::NEG_INFINITY, f64::max)
-        - recon.sections.iter().map(|s| s.lateral).fold(f64::INFINITY, f64::min);
-    let mut v = json!({
-        "sections": recon.sections.len(),
-        "sections_with_flat": recon.sections.iter().filter(|s| s.window.is_some()).count(),
-        "max_depth_mm": m_to_mm(recon.max_depth),
-        "length_mm": m_to_mm(recon.length),
-        "width_mm": m_to_mm(recon.width),
-        "spacing_mm": m_to_mm(spacing),
-        "lateral_span_mm": m_to_mm(lateral_span),
-        "volume_mm3": recon.volume * 1e9,
-        "residual_max_mm": m_to_mm(recon.residual_max),
-        "residual_max_hartley_judd_mm": m_to_mm(recon.residual_max_hartley_judd),
-        "per_section": per_section,
-        "warnings": warnings,
-    });
-    if let Some(fit) = fit {
-        v["fit"] = fit;
-    }
-    v
-}
-
-fn write_text(out: &mut dyn Write, r: &serde_json::Value) -> std::io::Result<()> {
-    writeln!(
-        out,
-        "sections            {} ({} with a flat)",
-        r["sections"], r["sections_with_flat"]
-    )?;
-    writeln!(
-        out,
-        "max depth           {:.4} mm",
-        r["max_depth_mm"].as_f64().unwrap_or(0.0)
-    )?;
-    writeln!(
-        out,
-        "length              {:.2} mm",
-        r["length_mm"].as_f64().unwrap_or(0.0)
-    )?;
-    writeln!(
-        out,
-        "width               {:.2} mm",
-        r["width_mm"].as_f64().unwrap_or(0.0)
-    )?;
-    writeln!(
-        out,
-        "lateral span        {:.2} mm between the outer sections (spacing {:.2} mm unless given per section)",
-        r["lateral_span_mm"].as_f64().unwrap_or(0.0),
-        r["spacing_mm"].as_f64().unwrap_or(0.0)
-    )?;
-    writeln!(
-        out,
-        "removed volume      {:.3} mm³",
-        r["volume_mm3"].as_f64().unwrap_or(0.0)
-    )?;
-    writeln!(
-        out,
-        "depth miss at data  {:.3e} mm",
-        r["residual_max_mm"].as_f64().unwrap_or(0.0)
-    )?;
-    writeln!(
-        out,
-        "  (Hartley–Judd)    {:.3e} mm",
-        r["residual_max_hartley_judd_mm"].as_f64().unwrap_or(0.0)
-    )?;
-    if let Some(fit) = r.get("fit") {
-        writeln!(
-            out,
-            "model fit           stage {}: d = {:.4} mm, α = {:.3}, β = {:.3}, γ = {:.3}, rms {:.4} mm",
-            fit["stage"].as_str().unwrap_or("?"),
-            fit["depth_mm"].as_f64().unwrap_or(0.0),
-            fit["alpha"].as_f64().unwrap_or(0.0),
-            fit["beta"].as_f64().unwrap_or(0.0),
-            fit["gamma"].as_f64().unwrap_or(0.0),
-            fit["rms_mm"].as_f64().unwrap_or(0.0)
-        )?;
-    }
-    Ok(())
 }

@@ -4,6 +4,7 @@ use super::explorer::{explorer, wait_for_notice};
 use super::roughness::{MeasurementPlan, write_measurement};
 use egui_kittest::Harness;
 use egui_kittest::kittest::{NodeT, Queryable};
+use std::path::PathBuf;
 use wheelflat::app::WheelflatApp;
 use wheelflat::geometry::FlatSurface;
 
@@ -12,6 +13,13 @@ use wheelflat::geometry::FlatSurface;
 pub fn loaded(flat: &FlatSurface, seed: u64) -> (Harness<'static, WheelflatApp>, Vec<String>, tempfile::TempDir) {
     let dir = tempfile::tempdir().unwrap();
     let paths = write_measurement(flat, &MeasurementPlan::paper_like(), dir.path(), seed);
+    let (h, names) = loaded_files(&paths, 4.5);
+    (h, names, dir)
+}
+
+/// The explorer on the Reconstruction tab with `paths` loaded at `spacing_mm`; the files' names as the table
+/// shows them.
+pub fn loaded_files(paths: &[PathBuf], spacing_mm: f64) -> (Harness<'static, WheelflatApp>, Vec<String>) {
     let field: Vec<String> = paths.iter().map(|p| p.display().to_string()).collect();
     let names: Vec<String> = paths
         .iter()
@@ -26,9 +34,9 @@ pub fn loaded(flat: &FlatSurface, seed: u64) -> (Harness<'static, WheelflatApp>,
     h.get_by_label("Add").click();
     wait_for_notice(&mut h, "sections loaded");
     h.run();
-    h.get_by_label("Section spacing").set_value_accesskit(4.5);
+    h.get_by_label("Section spacing").set_value_accesskit(spacing_mm);
     h.run();
-    (h, names, dir)
+    (h, names)
 }
 
 /// Clicks Reconstruct and waits for this reconstruction's notice.

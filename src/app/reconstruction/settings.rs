@@ -2,7 +2,7 @@
 //! of plain-text files.
 
 use crate::reconstruction::bspline::{EndCondition, KnotRule};
-use crate::reconstruction::detect::{DetectOptions, FlatSign};
+use crate::reconstruction::detect::{DetectOptions, EXTENT_LEVEL, FlatSign};
 use crate::reconstruction::format::{ColumnOptions, LengthUnit};
 use crate::reconstruction::pipeline::ReconstructOptions;
 use crate::units::{m_to_mm, m_to_um, mm_to_m, um_to_m};
@@ -116,12 +116,13 @@ fn detect_settings_ui(ui: &mut egui::Ui, d: &mut DetectOptions) {
         )
     });
     d.min_depth = um_to_m(min_depth_um);
-    setting(
-        ui,
-        "Minimum extent",
-        "… over at least this many consecutive points deeper than 40 % of its depth",
-        |ui| ui.add(egui::DragValue::new(&mut d.min_points).range(1..=100).suffix(" points")),
+    let extent_tip = format!(
+        "… over at least this many consecutive points deeper than {:.0} % of its depth",
+        100.0 * EXTENT_LEVEL
     );
+    setting(ui, "Minimum extent", &extent_tip, |ui| {
+        ui.add(egui::DragValue::new(&mut d.min_points).range(1..=100).suffix(" points"))
+    });
     let mut block_mm = m_to_mm(d.trend_block);
     setting(
         ui,

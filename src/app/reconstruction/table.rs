@@ -1,7 +1,9 @@
-//! Cells of the sections table: a section's notes and its flat window, detected or set by hand.
+//! Cells of the sections table: a section's notes, its flat window (detected or set by hand), its depth with
+//! the uncertainty the noise leaves, and the noise.
 
 use super::Row;
-use crate::units::{m_to_mm, mm_to_m};
+use crate::reconstruction::detect::Analysis;
+use crate::units::{m_to_mm, m_to_um, mm_to_m};
 use egui::RichText;
 
 /// A section's notes: the first, and all of them on hover.
@@ -56,4 +58,14 @@ pub fn window_ui(ui: &mut egui::Ui, row: &mut Row, j: usize) {
             }
         }
     });
+}
+
+/// The depth below the local baseline ± one standard uncertainty, and the noise σ outside the flat.
+pub fn depth_ui(ui: &mut egui::Ui, analysis: &Analysis) {
+    ui.label(analysis.window.map_or("no flat".into(), |w| {
+        format!("{:.4} ± {:.4} mm", m_to_mm(w.depth), m_to_mm(w.depth_uncertainty))
+    }))
+    .on_hover_text("Deepest point below the local unworn baseline, ± one standard uncertainty from the noise");
+    ui.label(format!("{:.1} µm", m_to_um(analysis.noise)))
+        .on_hover_text("Noise σ of the detrended record outside the flat (from the median absolute deviation)");
 }

@@ -275,6 +275,42 @@ mod tests {
         assert_eq!(one(&cr_only).deviations, base.deviations);
     }
 
+    /// The µ of the units line as each code page writes it, and what cannot be decoded.
+    #[test]
+    fn units_line_in_every_code_page() {
+        let file = |units: &[u8]| {
+            let mut f = b"[HEADER]\r\nH01=Project:\t\xCF\xEE\xC4\xBF\r\n[MeasurementData]\r\n".to_vec();
+            f.extend_from_slice(units);
+            f.extend_from_slice(b"0\t-13,7\t\r\n1\t-12,9\t\r\n2\t-11,0\t\r\n3\t-8,4\t\r\n");
+            f
+        };
+        let expected = [-13.7, -12.9, -11.0, -8.4].map(|d| d * 1e-6);
+        #[rustfmt::skip]
+        let cases: [(&[u8], Option<&str>); 8] = [
+            (b"[mm]\t[\xA6\xCCm]\r\n", None),      // GBK / GB2312
+            (b"[mm]\t[\xB5m]\r\n", None),           // Windows-1252 / Latin-1
+            (b"[mm] [\xC2\xB5m]\r\n", None),        // UTF-8 micro sign
+            (b"[mm] [\xCE\xBCm]\r\n", None),        // UTF-8 Greek mu
+            (b"[mm]\t[um]\r\n", None),
+            (b"[mm] [\x9Dm]\r\n", Some("w.txt, line 4: units '[mm] [\u{fffd}m]' not decoded; read as [mm] [µm]")),
+            (b"[mm] [?m]\r\n", Some("w.txt, line 4: units '[mm] [?m]' not decoded; read as [mm] [µm]")),
+            (b"", Some("w.txt, line 4: no units line; [mm] [µm] assumed")),
+        ];
+        for (units, warning) in cases {
+            let t = one(&file(units));
+            assert!(close(&t.deviations, &expected, 1e-15), "{units:?}");
+            assert_eq!(t.warnings, warning.into_iter().collect::<Vec<_>>(), "{units:?}");
+        }
+        // Read as GBK, the header's Chinese text is kept too.
+        let project = one(&file(b"[mm]\t[\xA6\xCCm]\r\n")).header.unwrap().project;
+        assert_eq!(project.as_deref(), Some("项目"));
+        // A unit that reads as another one is not a decoding problem: the file is refused, naming the line.
+        for units in [&b"[mm] [nm]\r\n"[..], b"[in] [um]\r\n", b"[mm] [\xB5m] [m]\r\n"] {
+            let e = parse_instrument(&file(units), "w.txt").unwrap_err().to_string();
+            assert!(e.starts_with("w.txt, line 4: units '"), "{e}");
+        }
+    }
+
     #[test]
     fn point_count_disagreeing_with_data_warns_and_uses_data() {
         let header = InstrumentHeader {
