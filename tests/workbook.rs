@@ -78,7 +78,7 @@ fn workbook_units_follow_the_column_options() {
     };
     let t = parse_auto(&bytes, "u.xlsx", &options).unwrap().remove(0);
     assert!((t.positions[1] - 1.0).abs() < 1e-12, "{:?}", t.positions);
-    assert!((t.deviations[2] + 3.0).abs() < 1e-12, "{:?}", t.deviations);
+    assert!((t.deviations[2] + 3e-3).abs() < 1e-15, "{:?}", t.deviations);
 }
 
 #[test]

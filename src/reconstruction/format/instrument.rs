@@ -292,7 +292,7 @@ mod tests {
             (b"[mm] [\xC2\xB5m]\r\n", None),        // UTF-8 micro sign
             (b"[mm] [\xCE\xBCm]\r\n", None),        // UTF-8 Greek mu
             (b"[mm]\t[um]\r\n", None),
-            (b"[mm] [\x9Dm]\r\n", Some("w.txt, line 4: units '[mm] [\u{fffd}m]' not decoded; read as [mm] [µm]")),
+            (b"[mm] [\x9Dm]\r\n", Some("w.txt, line 4: units '[mm] [?m]' not decoded; read as [mm] [µm]")),
             (b"[mm] [?m]\r\n", Some("w.txt, line 4: units '[mm] [?m]' not decoded; read as [mm] [µm]")),
             (b"", Some("w.txt, line 4: no units line; [mm] [µm] assumed")),
         ];

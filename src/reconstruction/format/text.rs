@@ -175,10 +175,12 @@ pub(super) fn value(
     }
 }
 
-/// Keeps messages readable when a "number" is a whole binary blob.
+/// Keeps messages readable when a "number" is a whole binary blob. An undecodable byte shows as '?': the
+/// replacement character is in no font the explorer has.
 pub(super) fn clip(s: &str) -> String {
-    match s.char_indices().nth(40) {
+    let s = match s.char_indices().nth(40) {
         Some((i, _)) => format!("{}…", &s[..i]),
         None => s.to_string(),
-    }
+    };
+    s.replace('\u{fffd}', "?")
 }
