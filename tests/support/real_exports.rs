@@ -23,7 +23,7 @@ pub enum Micro {
     /// Windows-1252 / Latin-1: `B5`.
     Latin1,
     /// UTF-8 micro sign: `C2 B5`.
-    Utf8Micro,
+    Utf8MicroSign,
     /// UTF-8 Greek mu: `CE BC`.
     Utf8Mu,
     /// ASCII `um`.
@@ -38,7 +38,7 @@ impl Micro {
     pub const ALL: [Micro; 7] = [
         Micro::Gbk,
         Micro::Latin1,
-        Micro::Utf8Micro,
+        Micro::Utf8MicroSign,
         Micro::Utf8Mu,
         Micro::Ascii,
         Micro::Undecodable,
@@ -50,7 +50,7 @@ impl Micro {
         match self {
             Micro::Gbk => b"[mm]\t[\xA6\xCCm]",
             Micro::Latin1 => b"[mm]\t[\xB5m]",
-            Micro::Utf8Micro => b"[mm]\t[\xC2\xB5m]",
+            Micro::Utf8MicroSign => b"[mm]\t[\xC2\xB5m]",
             Micro::Utf8Mu => b"[mm]\t[\xCE\xBCm]",
             Micro::Ascii => b"[mm]\t[um]",
             Micro::Undecodable => b"[mm]\t[\x9Dm]",
@@ -175,8 +175,8 @@ impl SectionSpec {
         let mut noise: Vec<f64> = (0..RECORD).map(|_| self.sigma * rng.normal()).collect();
         for &(at, depth) in &self.dips {
             let width = 1 + (rng.uniform() * 2.0) as usize;
-            for k in at..(at + width).min(RECORD) {
-                noise[k] = -depth * (1.0 + 0.1 * rng.normal());
+            for n in &mut noise[at..(at + width).min(RECORD)] {
+                *n = -depth * (1.0 + 0.1 * rng.normal());
             }
         }
         let flat_depth = |k: usize| self.flat.map_or(0.0, |f| f.depth_at(k as f64 * 1e-3 - f.centre));

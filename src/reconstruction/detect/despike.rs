@@ -156,7 +156,6 @@ mod tests {
 
     #[test]
     fn a_four_point_run_is_a_feature() {
-        let xs = grid(100);
         let mut ys = vec![0.0; 100];
         ys[50..54].iter_mut().for_each(|y| *y = 80e-6);
         assert_eq!(despike(&ys, 20e-6, 3).count, 0);

@@ -4,6 +4,9 @@
 use super::{Analysis, FULL_REVOLUTION_TOLERANCE, MAX_RESAMPLE, ReconstructError, SectionInput};
 use crate::units::m_to_mm;
 
+/// Rows of (x, y, depth), one per section in lateral order, all on the same x samples.
+pub(super) type Grid = Vec<Vec<[f64; 3]>>;
+
 /// Lateral positions, centred on the middle of the sections: as given, else by the spacing.
 pub(super) fn lateral_positions(
     inputs: &[SectionInput],
@@ -111,7 +114,7 @@ pub(super) fn resample(
     alignment: &Alignment,
     step: f64,
     notes: &mut [Vec<String>],
-) -> Result<(f64, Vec<Vec<[f64; 3]>>), ReconstructError> {
+) -> Result<(f64, Grid), ReconstructError> {
     let half = 1.25
         * analyses
             .iter()
