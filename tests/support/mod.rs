@@ -3,5 +3,6 @@
 
 pub mod cli;
 pub mod explorer;
+pub mod real_exports;
 pub mod reconstruction_ui;
 pub mod roughness;

@@ -51,7 +51,12 @@ pub fn parse_instrument(bytes: &[u8], source: &str) -> Result<Trace, ParseError>
         let (pos_unit, dev_unit) = match units {
             Some(u) => u,
             None if t.starts_with('[') => {
-                units = Some(parse_units(t, source, n)?);
+                let (pos_unit, dev_unit, undecoded) = parse_units(t, source, n)?;
+                if undecoded {
+                    let text = format!("units '{}' not decoded; read as [mm] [µm]", clip(t));
+                    warnings.add(n, &text);
+                }
+                units = Some((pos_unit, dev_unit));
                 continue;
             }
             None => {
@@ -194,14 +199,22 @@ fn header_field(h: &mut InstrumentHeader, key: &str, value: &str, line: usize, w
     false
 }
 
-fn parse_units(t: &str, file: &str, line: usize) -> Result<(LengthUnit, LengthUnit), ParseError> {
+/// The two units of the units line, and whether the deviation's was an undecoded µ ("[mm] [?m]", see
+/// [`LengthUnit::is_undecoded_micro`]). A unit that reads as something else ("[mm] [in]") is refused: reading
+/// it as µm would be a silent error, not a decoding repair.
+fn parse_units(t: &str, file: &str, line: usize) -> Result<(LengthUnit, LengthUnit, bool), ParseError> {
     let labels: Vec<&str> = t.split('[').skip(1).filter_map(|p| p.split(']').next()).collect();
-    match labels[..] {
-        [p, d] => match (LengthUnit::from_label(p), LengthUnit::from_label(d)) {
-            (Some(p), Some(d)) => Ok((p, d)),
-            _ => LineProblem::BadUnits(clip(t)).at(file, line),
-        },
-        _ => LineProblem::BadUnits(clip(t)).at(file, line),
+    let bad = || LineProblem::BadUnits(clip(t)).at(file, line);
+    let [p, d] = labels[..] else {
+        return bad();
+    };
+    let Some(position) = LengthUnit::from_label(p) else {
+        return bad();
+    };
+    match LengthUnit::from_label(d) {
+        Some(deviation) => Ok((position, deviation, false)),
+        None if LengthUnit::is_undecoded_micro(d) => Ok((position, LengthUnit::Micrometre, true)),
+        None => bad(),
     }
 }
 
@@ -260,6 +273,42 @@ mod tests {
         }
         let cr_only: Vec<u8> = SAMPLE.iter().copied().filter(|&b| b != b'\n').collect();
         assert_eq!(one(&cr_only).deviations, base.deviations);
+    }
+
+    /// The µ of the units line as each code page writes it, and what cannot be decoded.
+    #[test]
+    fn units_line_in_every_code_page() {
+        let file = |units: &[u8]| {
+            let mut f = b"[HEADER]\r\nH01=Project:\t\xCF\xEE\xC4\xBF\r\n[MeasurementData]\r\n".to_vec();
+            f.extend_from_slice(units);
+            f.extend_from_slice(b"0\t-13,7\t\r\n1\t-12,9\t\r\n2\t-11,0\t\r\n3\t-8,4\t\r\n");
+            f
+        };
+        let expected = [-13.7, -12.9, -11.0, -8.4].map(|d| d * 1e-6);
+        #[rustfmt::skip]
+        let cases: [(&[u8], Option<&str>); 8] = [
+            (b"[mm]\t[\xA6\xCCm]\r\n", None),      // GBK / GB2312
+            (b"[mm]\t[\xB5m]\r\n", None),           // Windows-1252 / Latin-1
+            (b"[mm] [\xC2\xB5m]\r\n", None),        // UTF-8 micro sign
+            (b"[mm] [\xCE\xBCm]\r\n", None),        // UTF-8 Greek mu
+            (b"[mm]\t[um]\r\n", None),
+            (b"[mm] [\x9Dm]\r\n", Some("w.txt, line 4: units '[mm] [?m]' not decoded; read as [mm] [µm]")),
+            (b"[mm] [?m]\r\n", Some("w.txt, line 4: units '[mm] [?m]' not decoded; read as [mm] [µm]")),
+            (b"", Some("w.txt, line 4: no units line; [mm] [µm] assumed")),
+        ];
+        for (units, warning) in cases {
+            let t = one(&file(units));
+            assert!(close(&t.deviations, &expected, 1e-15), "{units:?}");
+            assert_eq!(t.warnings, warning.into_iter().collect::<Vec<_>>(), "{units:?}");
+        }
+        // Read as GBK, the header's Chinese text is kept too.
+        let project = one(&file(b"[mm]\t[\xA6\xCCm]\r\n")).header.unwrap().project;
+        assert_eq!(project.as_deref(), Some("项目"));
+        // A unit that reads as another one is not a decoding problem: the file is refused, naming the line.
+        for units in [&b"[mm] [nm]\r\n"[..], b"[in] [um]\r\n", b"[mm] [\xB5m] [m]\r\n"] {
+            let e = parse_instrument(&file(units), "w.txt").unwrap_err().to_string();
+            assert!(e.starts_with("w.txt, line 4: units '"), "{e}");
+        }
     }
 
     #[test]
