@@ -229,3 +229,36 @@ fn the_scrubber_moves_the_cursor() {
     h.run_steps(10);
     assert_eq!(number(cursor(&h).trim_start_matches("cursor at t = ")), paused);
 }
+
+#[test]
+fn the_current_reconstruction_is_a_flat_source() {
+    let flat = wheelflat::geometry::FlatSurface::new(&wheelflat::geometry::FlatParams {
+        beta: 2.0,
+        gamma: 0.8,
+        ..Default::default()
+    })
+    .unwrap();
+    let (mut h, _names, _dir) = support::reconstruction_ui::loaded(&flat, 3);
+    // No reconstruction yet: the Dynamics tab does not offer it.
+    h.get_by_label("Dynamics").click();
+    settle(&mut h);
+    h.get_by_role_and_label(Role::ComboBox, "Flat").click();
+    settle(&mut h);
+    assert!(h.query_by_label("the current reconstruction").is_none());
+    h.get_by_role_and_label(Role::ComboBox, "Flat").click();
+    settle(&mut h);
+    h.get_by_label("Reconstruction").click();
+    settle(&mut h);
+    support::reconstruction_ui::reconstruct(&mut h);
+    h.get_by_label("Dynamics").click();
+    settle(&mut h);
+    choose(&mut h, "Flat", "the current reconstruction");
+    fast_run(&mut h);
+    let title = text_of(&h.get_by_label_contains("single wheelset on "));
+    assert!(title.contains("the current reconstruction"), "{title}");
+    let static_kn = number(&cell(&h, "static load"));
+    assert!(
+        number(&cell(&h, "P1")) > 1.5 * static_kn,
+        "the reconstructed flat gives an impact"
+    );
+}

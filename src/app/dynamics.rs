@@ -134,7 +134,9 @@ impl Default for DynamicsWorkspace {
 impl DynamicsWorkspace {
     fn start(&mut self, ctx: &egui::Context, session: &Session) {
         let sim = self.setup.simulation();
-        let flat = self.setup.flat_input(&session.model.surface);
+        let flat = self
+            .setup
+            .flat_input(&session.model.surface, session.reconstruction.as_ref());
         let speed = kmh_to_mps(self.setup.speed_kmh);
         let (s, f) = (sim.clone(), flat.clone());
         self.run
@@ -418,7 +420,10 @@ impl Workspace for DynamicsWorkspace {
             egui::CollapsingHeader::new("Set-up")
                 .id_salt("dynamics set-up")
                 .default_open(true)
-                .show(ui, |ui| self.setup.ui(ui, session.model.surface.half_width()));
+                .show(ui, |ui| {
+                    self.setup
+                        .ui(ui, session.model.surface.half_width(), session.reconstruction.is_some())
+                });
             self.run_bar(ui, session);
             ui.separator();
             self.run_ui(ui, session);

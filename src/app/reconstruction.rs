@@ -243,6 +243,7 @@ impl ReconstructionWorkspace {
                         m_to_mm(recon.width)
                     );
                     session.inform(Level::Info, text);
+                    session.reconstruction = Some(recon.clone());
                     self.result = Some(recon);
                     self.result_generation = generation;
                     self.fit = None;
@@ -287,6 +288,7 @@ impl ReconstructionWorkspace {
                 self.rows.clear();
                 self.warnings.clear();
                 self.result = None;
+                session.reconstruction = None;
                 self.fit = None;
                 self.generation += 1;
             }

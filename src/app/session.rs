@@ -133,6 +133,8 @@ pub struct Session {
     pub params: FlatParams,
     /// Vehicle, track, contact, solver and run of the dynamics, from the last preset loaded.
     pub simulation: crate::dynamics::Simulation,
+    /// The Reconstruction tab's current surface, for the other tabs (the dynamics' flat source).
+    pub reconstruction: Option<std::sync::Arc<crate::reconstruction::pipeline::Reconstruction>>,
     pub settings: Settings,
     pub model: FlatModel,
     pub history: History,
@@ -181,6 +183,7 @@ impl Session {
         Self {
             params,
             simulation: Default::default(),
+            reconstruction: None,
             settings,
             model,
             history: History::new(params),

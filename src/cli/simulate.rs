@@ -352,6 +352,7 @@ fn text_report(r: &Report<'_>, out: &mut dyn Write) -> std::io::Result<()> {
         }
         FlatRecord::Baseline { model } => format!("{model} of d = {} mm", i.preset.depth_mm),
         FlatRecord::Surface { file } => file.display().to_string(),
+        FlatRecord::Reconstruction => "the explorer's reconstruction".to_string(),
         FlatRecord::None => "none (smooth wheel)".to_string(),
     };
     let jenkins = r.p2_jenkins_kn.map_or("–".to_string(), |p| format!("{p:.1} kN"));

@@ -36,6 +36,9 @@ pub enum FlatRecord {
     Baseline { model: String },
     /// A depth map read from this file, on a wheel of the preset's `wheel_radius_mm`.
     Surface { file: PathBuf },
+    /// The explorer's reconstructed surface (not stored in the record: export its depth map from the
+    /// Reconstruction tab and repeat the run with `simulate --surface`).
+    Reconstruction,
     /// A smooth wheel.
     None,
 }

@@ -7,6 +7,7 @@ use crate::geometry::baselines::{Baseline, MODEL_NAMES};
 use crate::geometry::{FlatParams, FlatSurface};
 use crate::io::preset::Preset;
 use crate::io::run_record::{FlatRecord, RunInputs};
+use crate::reconstruction::pipeline::Reconstruction;
 use crate::units::{m_to_mm, mm_to_m, ms_to_s, s_to_ms, s_to_us, us_to_s};
 use egui::DragValue;
 use std::sync::Arc;
@@ -34,6 +35,8 @@ pub enum FlatChoice {
     Current,
     /// A Table 1 model of the same depth (one of `MODEL_NAMES`).
     Model(&'static str),
+    /// The Reconstruction tab's surface.
+    Reconstruction,
     /// A smooth wheel.
     None,
 }
@@ -43,6 +46,7 @@ impl FlatChoice {
         match self {
             FlatChoice::Current => "current parameters".into(),
             FlatChoice::Model(name) => format!("Table 1: {name}"),
+            FlatChoice::Reconstruction => "the current reconstruction".into(),
             FlatChoice::None => "no flat (smooth wheel)".into(),
         }
     }
@@ -161,10 +165,15 @@ impl Setup {
         }
     }
 
-    /// The flat as the engine takes it, made from the current flat `surface`.
-    pub fn flat_input(&self, surface: &FlatSurface) -> FlatInput {
+    /// The flat as the engine takes it, made from the current flat `surface` (or the session's
+    /// `reconstruction`; without one that choice is a smooth wheel, and the set-up no longer offers it).
+    pub fn flat_input(&self, surface: &FlatSurface, reconstruction: Option<&Arc<Reconstruction>>) -> FlatInput {
         let source = match self.flat {
             FlatChoice::Current => FlatSource::Geometry(Arc::new(*surface)),
+            FlatChoice::Reconstruction => match reconstruction {
+                Some(r) => FlatSource::Geometry(r.clone()),
+                None => FlatSource::None,
+            },
             FlatChoice::Model(name) => {
                 Baseline::comparable(name, surface).map_or(FlatSource::None, FlatSource::Baseline)
             }
@@ -186,6 +195,7 @@ impl Setup {
             flat: match self.flat {
                 FlatChoice::Current => FlatRecord::Model,
                 FlatChoice::Model(name) => FlatRecord::Baseline { model: name.into() },
+                FlatChoice::Reconstruction => FlatRecord::Reconstruction,
                 FlatChoice::None => FlatRecord::None,
             },
             input: self.mode,
@@ -206,7 +216,10 @@ impl Setup {
     }
 
     /// The settings grid; `half_width` of the current flat bounds the lateral section (m).
-    pub fn ui(&mut self, ui: &mut egui::Ui, half_width: f64) {
+    pub fn ui(&mut self, ui: &mut egui::Ui, half_width: f64, has_reconstruction: bool) {
+        if !has_reconstruction && self.flat == FlatChoice::Reconstruction {
+            self.flat = FlatChoice::Current;
+        }
         let vehicles = [
             VehicleKind::Full,
             VehicleKind::SingleWheelset,
@@ -216,6 +229,9 @@ impl Setup {
         let tracks = [TrackChoice::Preset, TrackChoice::Slab, TrackChoice::Ballasted].map(|t| (t, self.track_name(t)));
         let mut flats = vec![FlatChoice::Current];
         flats.extend(MODEL_NAMES.iter().map(|&n| FlatChoice::Model(n)));
+        if has_reconstruction {
+            flats.push(FlatChoice::Reconstruction);
+        }
         flats.push(FlatChoice::None);
         let flats: Vec<(FlatChoice, String)> = flats.into_iter().map(|f| (f, f.name())).collect();
         egui::Grid::new("dynamics setup")
