@@ -5,6 +5,7 @@
 //! Layers point one way: [`geometry`] and [`reconstruction`] (plain numerics, SI units) ← [`io`] (files)
 //! ← the faces ([`cli`] and the desktop explorer, [`app`]).
 
+#[cfg(feature = "gui")]
 pub mod app;
 pub mod cli;
 pub mod dynamics;
@@ -12,4 +13,5 @@ pub mod geometry;
 pub mod io;
 pub mod numerics;
 pub mod reconstruction;
+pub mod studies;
 pub mod units;

@@ -28,6 +28,11 @@ pub fn n_to_kn(n: f64) -> f64 {
     n * 1e-3
 }
 
+/// Kilonewtons to newtons.
+pub fn kn_to_n(kn: f64) -> f64 {
+    kn * 1e3
+}
+
 /// Seconds to milliseconds.
 pub fn s_to_ms(s: f64) -> f64 {
     s * 1e3

@@ -1,8 +1,8 @@
 //! Draws a [`Figure`] with egui_plot, so what is on screen is exactly what an export writes.
 
-use crate::io::figure::{Figure, SeriesKind};
+use crate::io::figure::{Figure, SeriesKind, heat_color};
 use egui::{Color32, RichText};
-use egui_plot::{FilledArea, Line, LineStyle, PlotPoint, PlotUi, Points, Text, VLine};
+use egui_plot::{FilledArea, Line, LineStyle, PlotPoint, PlotUi, Points, Polygon, Text, VLine};
 
 pub fn draw(plot_ui: &mut PlotUi<'_>, figure: &Figure) {
     for s in &figure.series {
@@ -33,6 +33,18 @@ pub fn draw(plot_ui: &mut PlotUi<'_>, figure: &Figure) {
                         PlotPoint::new(x, y),
                         RichText::new(text).small(),
                     ));
+                }
+            }
+            SeriesKind::Heat { values, cell, range } => {
+                let [hx, hy] = [0.5 * cell[0], 0.5 * cell[1]];
+                for (&[x, y], &v) in s.points.iter().zip(values).filter(|(_, v)| v.is_finite()) {
+                    let [r, g, b] = heat_color(v, *range);
+                    let corners = vec![[x - hx, y - hy], [x + hx, y - hy], [x + hx, y + hy], [x - hx, y + hy]];
+                    plot_ui.polygon(
+                        Polygon::new(s.name.clone(), corners)
+                            .fill_color(Color32::from_rgb(r, g, b))
+                            .stroke(egui::Stroke::NONE),
+                    );
                 }
             }
             SeriesKind::Band { upper } => {

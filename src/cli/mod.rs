@@ -3,11 +3,16 @@
 
 mod domain;
 mod info;
+mod limits;
+mod merge;
 mod mesh;
+mod plot;
 mod profile;
 mod receptance;
 mod reconstruct;
+pub mod run_options;
 mod simulate;
+mod study;
 
 use crate::geometry::{FlatDims, FlatParams, FlatSurface};
 use crate::units::mm_to_m;
@@ -51,6 +56,14 @@ pub enum Command {
     Simulate(simulate::SimulateArgs),
     /// The track's vertical point receptance at a support and at mid-span, with its resonances.
     Receptance(receptance::ReceptanceArgs),
+    /// A parameter study: runs over a grid of one or two parameters, in parallel, resumable, in shards.
+    Study(study::StudyArgs),
+    /// Merges study files (shards, partial runs) into the file one run of the study writes.
+    Merge(merge::MergeArgs),
+    /// Speed limits for flat sizes from a limit on P1, as a table like the paper's Table 4.
+    Limits(limits::LimitsArgs),
+    /// Plots a study file: curves for a 1-D study, a heatmap for a 2-D one (PNG or SVG).
+    Plot(plot::PlotArgs),
 }
 
 /// d, α and the two radii, shared by every subcommand.
@@ -130,9 +143,23 @@ pub fn run(command: &Command, out: &mut dyn Write) -> anyhow::Result<()> {
         Command::Reconstruct(args) => reconstruct::run(args, out),
         Command::Simulate(args) => simulate::run(args, out),
         Command::Receptance(args) => receptance::run(args, out),
-        Command::Explore { preset } => {
-            let preset = preset.as_deref().map(crate::io::preset::Preset::load).transpose()?;
-            crate::app::run(preset).map_err(|e| anyhow::anyhow!("cannot open the explorer window: {e}"))
-        }
+        Command::Study(args) => study::run(args, out),
+        Command::Merge(args) => merge::run(args, out),
+        Command::Limits(args) => limits::run(args, out),
+        Command::Plot(args) => plot::run(args, out),
+        Command::Explore { preset } => explore(preset.as_deref()),
     }
+}
+
+#[cfg(feature = "gui")]
+fn explore(preset: Option<&std::path::Path>) -> anyhow::Result<()> {
+    let preset = preset.map(crate::io::preset::Preset::load).transpose()?;
+    crate::app::run(preset).map_err(|e| anyhow::anyhow!("cannot open the explorer window: {e}"))
+}
+
+#[cfg(not(feature = "gui"))]
+fn explore(_preset: Option<&std::path::Path>) -> anyhow::Result<()> {
+    anyhow::bail!(
+        "the explorer is not in this build (built without the `gui` feature); use a subcommand (wheelflat --help)"
+    )
 }

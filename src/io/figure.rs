@@ -25,6 +25,13 @@ pub enum SeriesKind {
     Label {
         text: String,
     },
+    /// A heatmap: a cell of size `cell` (x, y) centred on each point, coloured by its value on
+    /// [`heat_color`] over `range`; NaN values (missing points) are left blank.
+    Heat {
+        values: Vec<f64>,
+        cell: [f64; 2],
+        range: [f64; 2],
+    },
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -103,9 +110,15 @@ impl Figure {
 
     /// Long-format CSV: one row per point, `series,x,y,y_upper` (y_upper only for bands, y empty for
     /// vertical lines); labels are not data and are left out.
+    /// Heatmaps give their cell values in the fourth column, named `value` then.
     pub fn to_csv(&self) -> String {
+        let fourth = if self.series.iter().any(|s| matches!(s.kind, SeriesKind::Heat { .. })) {
+            "value"
+        } else {
+            "y_upper"
+        };
         let mut out = format!(
-            "series,{},{},y_upper\n",
+            "series,{},{},{fourth}\n",
             csv_field(&self.x_label),
             csv_field(&self.y_label)
         );
@@ -116,6 +129,9 @@ impl Figure {
                     SeriesKind::VLine => (String::new(), String::new()),
                     SeriesKind::Band { upper } => {
                         (y.to_string(), upper.get(i).map_or(String::new(), |u| u.to_string()))
+                    }
+                    SeriesKind::Heat { values, .. } => {
+                        (y.to_string(), values.get(i).map_or(String::new(), |v| v.to_string()))
                     }
                     _ => (y.to_string(), String::new()),
                 };
@@ -165,6 +181,13 @@ impl Figure {
             if let SeriesKind::Band { upper } = &s.kind {
                 for (&[x, _], &u) in s.points.iter().zip(upper) {
                     take(x, u);
+                }
+            }
+            // Cells reach half a cell beyond their centres.
+            if let SeriesKind::Heat { cell, .. } = &s.kind {
+                for &[x, y] in &s.points {
+                    take(x - 0.5 * cell[0], y - 0.5 * cell[1]);
+                    take(x + 0.5 * cell[0], y + 0.5 * cell[1]);
                 }
             }
         }
@@ -228,6 +251,14 @@ impl Figure {
                 SeriesKind::Points => chart
                     .draw_series(points.iter().map(|&p| Circle::new(p, 4, color.filled())))
                     .map_err(err)?,
+                SeriesKind::Heat { values, cell, range } => {
+                    let [hx, hy] = [0.5 * cell[0], 0.5 * cell[1]];
+                    let cells = points.iter().zip(values).filter(|(_, v)| v.is_finite()).map(|(&(x, y), &v)| {
+                        let [r, g, b] = heat_color(v, *range);
+                        Rectangle::new([(x - hx, y - hy), (x + hx, y + hy)], RGBColor(r, g, b).filled())
+                    });
+                    chart.draw_series(cells).map_err(err)?
+                }
                 SeriesKind::Band { upper } => {
                     // The band as a polygon: along the lower edge, back along the upper one.
                     let mut outline = points.clone();
@@ -252,6 +283,25 @@ impl Figure {
     }
 }
 
+/// Colour of `value` on a perceptually ordered map (dark blue → teal → yellow, after viridis) over
+/// `range`; values outside the range take its end colours.
+pub fn heat_color(value: f64, range: [f64; 2]) -> [u8; 3] {
+    const STOPS: [[f64; 3]; 5] = [
+        [68.0, 1.0, 84.0],
+        [59.0, 82.0, 139.0],
+        [33.0, 145.0, 140.0],
+        [94.0, 201.0, 98.0],
+        [253.0, 231.0, 37.0],
+    ];
+    let span = range[1] - range[0];
+    let t = if span > 0.0 { ((value - range[0]) / span).clamp(0.0, 1.0) } else { 0.5 };
+    let x = t * (STOPS.len() - 1) as f64;
+    let i = (x.floor() as usize).min(STOPS.len() - 2);
+    let f = x - i as f64;
+    let mix = |k: usize| (STOPS[i][k] + f * (STOPS[i + 1][k] - STOPS[i][k])).round() as u8;
+    [mix(0), mix(1), mix(2)]
+}
+
 const FONT: &str = "sans-serif";
 
 fn register_font() {
@@ -262,7 +312,7 @@ fn register_font() {
     });
 }
 
-fn csv_field(s: &str) -> String {
+pub(crate) fn csv_field(s: &str) -> String {
     if s.contains([',', '"', '\n']) {
         format!("\"{}\"", s.replace('"', "\"\""))
     } else {

@@ -8,6 +8,8 @@ pub mod preset;
 pub mod roughness;
 pub mod run_export;
 pub mod run_record;
+pub mod study_figure;
+pub mod study_file;
 pub mod surface_export;
 pub mod surface_import;
 

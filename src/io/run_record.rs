@@ -4,7 +4,8 @@
 //! the speed and the wheelflat version.
 
 use super::preset::Preset;
-use crate::dynamics::InputMode;
+use crate::dynamics::{InputMode, RunSummary};
+use crate::units::{n_to_kn, rad_to_mrad, s_to_ms};
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
@@ -50,5 +51,48 @@ impl RunInputs {
     pub fn to_json_lines(&self) -> Vec<String> {
         let text = serde_json::to_string_pretty(self).expect("a run record always serialises");
         text.lines().map(str::to_string).collect()
+    }
+}
+
+/// A run's figures in the units engineers read: the fields of `simulate --json` (besides `inputs`)
+/// and the output columns of a study file.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunFigures {
+    pub p1_kn: f64,
+    pub p1_time_ms: f64,
+    pub min_force_kn: f64,
+    pub contact_loss_ms: f64,
+    pub static_load_kn: f64,
+    pub p2_kn: f64,
+    pub p2_jenkins_kn: Option<f64>,
+    pub p2_cutoff_hz: f64,
+    pub dip_angle_mrad: f64,
+    pub dofs: usize,
+    pub steps: usize,
+    pub dt_s: f64,
+    pub dt_limit_s: f64,
+    pub simulated_s: f64,
+    pub wall_s: f64,
+}
+
+impl RunFigures {
+    pub fn new(s: &RunSummary, p2_cutoff_hz: f64) -> Self {
+        Self {
+            p1_kn: n_to_kn(s.p1),
+            p1_time_ms: s_to_ms(s.p1_time),
+            min_force_kn: n_to_kn(s.min_force),
+            contact_loss_ms: s_to_ms(s.contact_loss),
+            static_load_kn: n_to_kn(s.static_load),
+            p2_kn: n_to_kn(s.p2),
+            p2_jenkins_kn: s.p2_jenkins.map(n_to_kn),
+            p2_cutoff_hz,
+            dip_angle_mrad: rad_to_mrad(s.dip_angle),
+            dofs: s.dofs,
+            steps: s.steps,
+            dt_s: s.dt,
+            dt_limit_s: s.dt_limit,
+            simulated_s: s.simulated,
+            wall_s: s.wall,
+        }
     }
 }

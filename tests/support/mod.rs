@@ -1,6 +1,8 @@
 //! Shared test support; each test crate uses a part of it.
 #![allow(dead_code)]
 
+#[cfg(feature = "gui")]
 pub mod explorer;
+#[cfg(feature = "gui")]
 pub mod reconstruction_ui;
 pub mod roughness;

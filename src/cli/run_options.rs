@@ -1,0 +1,245 @@
+//! The flat and run options that `simulate` and `study` share, and the run they describe: the preset
+//! with the command line's changes, and the flat on the wheel.
+
+use super::{FlatArgs, ShapeArgs};
+use crate::dynamics::params::ImpactPosition;
+use crate::dynamics::{FlatInput, InputMode, validate};
+use crate::geometry::{FlatParams, FlatSurface};
+use crate::io::preset::{self, Preset};
+use crate::io::run_record::{FlatRecord, RunInputs};
+use crate::io::surface_import::SurfaceGrid;
+use crate::studies::FlatChoice;
+use crate::units::{kmh_to_mps, mm_to_m, mps_to_kmh};
+use clap::parser::ValueSource;
+use clap::{ArgMatches, Args, FromArgMatches, ValueEnum};
+use std::path::PathBuf;
+use std::sync::Arc;
+
+/// The options as parsed, and which flat options were given on the command line (they override the
+/// preset's flat one by one).
+#[derive(Debug, Clone)]
+pub struct RunArgs {
+    pub options: RunOptions,
+    pub given: Vec<&'static str>,
+}
+
+#[derive(Debug, Clone, Args)]
+pub struct RunOptions {
+    /// A wheelflat preset with the flat and the dynamics (version 1 files take the default dynamics);
+    /// without it, the shipped CRH3C on slab track with the edge-worn 0.6 mm flat.
+    #[arg(long, value_name = "FILE")]
+    pub preset: Option<PathBuf>,
+    /// Running speed, km/h (120: the CRH3C's speed limit for 0.5–1 mm flats, the paper's Table 4).
+    #[arg(
+        long = "speed-kmh",
+        value_name = "V",
+        default_value_t = 120.0,
+        allow_negative_numbers = true
+    )]
+    pub speed_kmh: f64,
+    /// The flat's parameters, each one given replacing the preset's.
+    #[command(flatten)]
+    pub flat: FlatArgs,
+    #[command(flatten)]
+    pub shape: ShapeArgs,
+    /// A Table 1 model of the flat's depth instead of the flat (chord, trajectory, haversine,
+    /// indentation, steenbergen), or none for a smooth wheel.
+    #[arg(long, value_name = "NAME", conflicts_with = "surface")]
+    pub model: Option<String>,
+    /// A depth map as `reconstruct --out surface.csv` writes it (x_mm,y_mm,depth_mm), on a wheel of
+    /// the preset's (or --wheel-radius-mm's) radius.
+    #[arg(long, value_name = "FILE")]
+    pub surface: Option<PathBuf>,
+    /// How the flat enters the contact: the radius deviation of the section under the contact (the
+    /// paper's), or the wheel centre's trajectory over a rigid rail from the geometry.
+    #[arg(long, value_enum, default_value_t = Input::RadiusDeviation)]
+    pub input: Input,
+    /// Where the wheel lands: support, midspan, or a fraction of the span after a support (0 … 1);
+    /// default the preset's run.impact_at.
+    #[arg(long = "impact-at", value_name = "AT", value_parser = parse_impact_at)]
+    pub impact_at: Option<ImpactPosition>,
+    /// Time step, s; default the preset's solver.dt. Refused above the model's stability limit.
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    pub dt: Option<f64>,
+    /// Lateral offset of the section under the contact from the centre section, mm [0].
+    #[arg(long = "section-mm", value_name = "Y", allow_negative_numbers = true)]
+    pub section_mm: Option<f64>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Input {
+    RadiusDeviation,
+    Trajectory,
+}
+
+impl From<Input> for InputMode {
+    fn from(input: Input) -> Self {
+        match input {
+            Input::RadiusDeviation => InputMode::RadiusDeviation,
+            Input::Trajectory => InputMode::Trajectory,
+        }
+    }
+}
+
+/// The flat options by their argument ids, in the order of [`FlatParams`].
+const FLAT_OPTIONS: [(&str, &str); 6] = [
+    ("depth_mm", "--depth-mm"),
+    ("alpha", "--alpha"),
+    ("beta", "--beta"),
+    ("gamma", "--gamma"),
+    ("wheel_radius_mm", "--wheel-radius-mm"),
+    ("rail_radius_mm", "--rail-radius-mm"),
+];
+
+impl FromArgMatches for RunArgs {
+    fn from_arg_matches(matches: &ArgMatches) -> Result<Self, clap::Error> {
+        let given = FLAT_OPTIONS
+            .iter()
+            .filter(|(id, _)| matches.value_source(id) == Some(ValueSource::CommandLine))
+            .map(|&(_, flag)| flag)
+            .collect();
+        Ok(Self {
+            options: RunOptions::from_arg_matches(matches)?,
+            given,
+        })
+    }
+
+    fn update_from_arg_matches(&mut self, matches: &ArgMatches) -> Result<(), clap::Error> {
+        *self = Self::from_arg_matches(matches)?;
+        Ok(())
+    }
+}
+
+impl Args for RunArgs {
+    fn augment_args(cmd: clap::Command) -> clap::Command {
+        preset_defaults(RunOptions::augment_args(cmd))
+    }
+    fn augment_args_for_update(cmd: clap::Command) -> clap::Command {
+        preset_defaults(RunOptions::augment_args_for_update(cmd))
+    }
+}
+
+/// The flat options' own defaults are not used here (the preset's flat is): --help says so.
+fn preset_defaults(cmd: clap::Command) -> clap::Command {
+    FLAT_OPTIONS.iter().fold(cmd, |cmd, (id, _)| {
+        cmd.mut_arg(*id, |arg| {
+            let help = arg.get_help().map(|h| h.to_string()).unwrap_or_default();
+            arg.hide_default_value(true)
+                .help(format!("{help} [default: the preset's]"))
+        })
+    })
+}
+
+fn parse_impact_at(text: &str) -> Result<ImpactPosition, String> {
+    match text {
+        "support" => Ok(ImpactPosition::Support),
+        "midspan" => Ok(ImpactPosition::Midspan),
+        _ => {
+            let fraction: f64 = text
+                .parse()
+                .map_err(|_| format!("'{text}' is not support, midspan or a fraction of the span"))?;
+            let at = ImpactPosition::Fraction { fraction };
+            validate::impact_at(at).map_err(|e| e.to_string())?;
+            Ok(at)
+        }
+    }
+}
+
+/// The run the options describe.
+pub struct Resolved {
+    /// The record of the run: the resolved preset, the flat, the input mode, section and speed.
+    pub inputs: RunInputs,
+    pub flat: FlatInput,
+    /// What the wheel carries, for runs that change the flat's parameters.
+    pub choice: FlatChoice,
+}
+
+/// The run the options describe: the preset with the command line's changes, and the flat.
+pub fn resolve(args: &RunArgs) -> anyhow::Result<Resolved> {
+    let o = &args.options;
+    let base = match &o.preset {
+        Some(path) => Preset::load(path)?,
+        None => preset::default_dynamics(),
+    };
+    anyhow::ensure!(
+        validate::speed(kmh_to_mps(o.speed_kmh)).is_ok(),
+        "--speed-kmh {} is outside (0, {}] km/h",
+        o.speed_kmh,
+        mps_to_kmh(validate::MAX_SPEED)
+    );
+    let mut sim = base.simulation();
+    if let Some(dt) = o.dt {
+        sim.solver.dt = dt;
+    }
+    if let Some(at) = o.impact_at {
+        sim.run.impact_at = at;
+    }
+    validate::simulation(&sim)?;
+    let params = flat_params(&base.params(), args);
+    let section_mm = o.section_mm.unwrap_or(0.0);
+    anyhow::ensure!(
+        section_mm.is_finite(),
+        "--section-mm {section_mm} is not a finite number"
+    );
+    let (choice, record) = flat_choice(args, &params)?;
+    let source = choice.source(&params).map_err(anyhow::Error::msg)?;
+    let resolved = Preset::new(&base.name, &base.description, &params).with_simulation(&sim);
+    let inputs = RunInputs {
+        wheelflat_version: RunInputs::this_version(),
+        preset: resolved,
+        flat: record,
+        input: o.input.into(),
+        section_mm,
+        speed_kmh: o.speed_kmh,
+    };
+    let flat = FlatInput {
+        source,
+        mode: o.input.into(),
+        lateral_offset: mm_to_m(section_mm),
+    };
+    Ok(Resolved { inputs, flat, choice })
+}
+
+/// The preset's flat with each flat option given on the command line in its place.
+fn flat_params(base: &FlatParams, args: &RunArgs) -> FlatParams {
+    let (flat, shape) = (&args.options.flat, &args.options.shape);
+    let given = |flag: &str| args.given.contains(&flag);
+    let pick = |flag: &str, option: f64, preset: f64| if given(flag) { option } else { preset };
+    FlatParams {
+        depth: pick("--depth-mm", mm_to_m(flat.depth_mm), base.depth),
+        alpha: pick("--alpha", flat.alpha, base.alpha),
+        beta: pick("--beta", shape.beta, base.beta),
+        gamma: pick("--gamma", shape.gamma, base.gamma),
+        wheel_radius: pick("--wheel-radius-mm", mm_to_m(flat.wheel_radius_mm), base.wheel_radius),
+        rail_radius: pick("--rail-radius-mm", mm_to_m(flat.rail_radius_mm), base.rail_radius),
+    }
+}
+
+fn flat_choice(args: &RunArgs, params: &FlatParams) -> anyhow::Result<(FlatChoice, FlatRecord)> {
+    let o = &args.options;
+    if let Some(file) = &o.surface {
+        // The file is the whole flat; only the wheel radius, which it does not hold, comes from outside.
+        if let Some(flag) = args.given.iter().find(|&&f| f != "--wheel-radius-mm") {
+            anyhow::bail!("{flag} does not apply with --surface (the file is the flat)");
+        }
+        let grid = SurfaceGrid::load(file, params.wheel_radius)?;
+        let record = FlatRecord::Surface { file: file.clone() };
+        return Ok((FlatChoice::Surface(Arc::new(grid)), record));
+    }
+    FlatSurface::new(params)?;
+    let Some(name) = &o.model else {
+        return Ok((FlatChoice::Model, FlatRecord::Model));
+    };
+    anyhow::ensure!(
+        o.section_mm.is_none(),
+        "--section-mm applies only to the flat itself or a --surface, not to --model"
+    );
+    if name == "none" {
+        return Ok((FlatChoice::None, FlatRecord::None));
+    }
+    Ok((
+        FlatChoice::Baseline(name.clone()),
+        FlatRecord::Baseline { model: name.clone() },
+    ))
+}
+

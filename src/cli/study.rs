@@ -1,0 +1,215 @@
+//! `wheelflat study`: runs over a grid of one or two parameters, in parallel, appended to a study file
+//! as they finish; a rerun computes only the points the file lacks, `--shard I/N` only its share.
+
+use super::run_options::{Resolved, RunArgs, resolve};
+use crate::dynamics::Control;
+use crate::io::study_file::{Row, StudyDefinition, StudyTable, StudyWriter};
+use crate::studies::builtin::{self, Onset};
+use crate::studies::{Axis, FlatChoice, Grid, Progress, RunEnd, Shard, Study, StudyBase, Variable, run_points};
+use crate::units::kmh_to_mps;
+use clap::Args;
+use serde::Serialize;
+use std::io::{IsTerminal, Write};
+use std::path::PathBuf;
+
+#[derive(Debug, Clone, Args)]
+pub struct StudyArgs {
+    /// A varied parameter: NAME=START:STOP:STEP or NAME=v1,v2,… for speed-kmh, depth-mm, alpha, beta,
+    /// gamma (clipped to each point's feasible band), gamma-frac (0 … 1 across the band), impact-at
+    /// (support, midspan or a fraction), model (flat, new, edge-worn, completely-worn, chord, trajectory,
+    /// haversine, indentation, steenbergen, surface, none). Once or twice.
+    #[arg(long = "vary", value_name = "NAME=VALUES")]
+    pub vary: Vec<String>,
+    /// A study of the paper instead of --vary: p1-speed (Fig. 11: P1 against speed for the three
+    /// stages and the haversine flat) or speed-gamma (Fig. 12: speed × γ map at the flat's β).
+    #[arg(long, value_name = "NAME", conflicts_with = "vary")]
+    pub builtin: Option<String>,
+    #[command(flatten)]
+    pub run: RunArgs,
+    /// Run only the points with index % N == I − 1 (for job arrays; merge the files afterwards).
+    #[arg(long, value_name = "I/N", value_parser = Shard::parse)]
+    pub shard: Option<Shard>,
+    /// Worker threads [all cores].
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
+    pub threads: Option<u16>,
+    /// The study file: appended point by point; an existing file of the same study is completed.
+    #[arg(long, value_name = "FILE", default_value = "study.csv")]
+    pub out: PathBuf,
+    /// Machine-readable summary.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Debug, Serialize)]
+struct Summary {
+    out: PathBuf,
+    points: usize,
+    shard: Option<String>,
+    /// Points of this shard (all points without one).
+    in_shard: usize,
+    /// Points computed by this run.
+    computed: usize,
+    /// Points already in the file.
+    reused: usize,
+    complete: bool,
+    gamma_clipped: usize,
+    failed: usize,
+    first_error: Option<String>,
+    /// Where contact loss begins along speed, per curve: below it the subcritical, above the
+    /// transcritical regime.
+    contact_loss_onset: Vec<Onset>,
+    wall_s: f64,
+}
+
+pub fn run(args: &StudyArgs, out: &mut dyn Write) -> anyhow::Result<()> {
+    let specs: Vec<String> = match &args.builtin {
+        Some(name) => builtin::axes(name).map_err(anyhow::Error::msg)?,
+        None => args.vary.clone(),
+    };
+    let axes = specs.iter().map(|s| Axis::parse(s)).collect::<Result<Vec<_>, _>>()?;
+    let grid = Grid::new(axes)?;
+    let Resolved { inputs, flat, choice } = resolve(&args.run)?;
+    if matches!(choice, FlatChoice::Surface(_))
+        && let Some(axis) = grid.axes.iter().find(|a| {
+            matches!(
+                a.variable,
+                Variable::DepthMm | Variable::Alpha | Variable::Beta | Variable::Gamma | Variable::GammaFrac
+            )
+        })
+    {
+        anyhow::bail!("--vary {} does not apply with --surface (the file is the flat)", axis.variable.name());
+    }
+    let study = Study {
+        base: StudyBase {
+            sim: inputs.preset.simulation(),
+            params: inputs.preset.params(),
+            flat: choice,
+            mode: flat.mode,
+            lateral_offset: flat.lateral_offset,
+            speed: kmh_to_mps(inputs.speed_kmh),
+        },
+        grid: grid.clone(),
+    };
+    let p2_cutoff = study.base.sim.run.p2_cutoff_hz;
+    let definition = StudyDefinition { grid, base: inputs };
+    let (mut writer, rows) = StudyWriter::open(&args.out, &definition)?;
+    let shard = args.shard.unwrap_or(Shard::WHOLE);
+    let have: std::collections::BTreeSet<usize> = rows.iter().map(|r| r.index).collect();
+    let in_shard: Vec<usize> = (0..study.grid.len()).filter(|&i| shard.contains(i)).collect();
+    let todo: Vec<usize> = in_shard.iter().copied().filter(|i| !have.contains(i)).collect();
+    let progress = Progress::default();
+    progress.start(in_shard.len() - todo.len(), in_shard.len());
+    let control = Control::default();
+    let show = !args.json && std::io::stderr().is_terminal();
+    let end = run_points(
+        &study,
+        &todo,
+        args.threads.map(usize::from),
+        &control,
+        &progress,
+        |result| {
+            writer.append(&Row::of(result, p2_cutoff))?;
+            if show {
+                eprint!("\rstudy: {:60}", progress.describe());
+            }
+            Ok(())
+        },
+    )?;
+    if show {
+        eprint!("\r{:70}\r", "");
+    }
+    drop(writer);
+    // Read back what the file holds: the summary is of the file, whichever run computed each point.
+    let table = StudyTable::read(&args.out)?;
+    let complete = end == RunEnd::Complete;
+    if complete {
+        table.write_sorted(&args.out)?;
+    }
+    let reused = in_shard.len() - todo.len();
+    let summary = summarise(args, &table, in_shard.len(), reused, &progress, complete);
+    if args.json {
+        serde_json::to_writer_pretty(&mut *out, &summary)?;
+        writeln!(out)?;
+    } else {
+        text(&summary, out)?;
+    }
+    Ok(())
+}
+
+fn summarise(
+    args: &StudyArgs,
+    table: &StudyTable,
+    in_shard: usize,
+    reused: usize,
+    progress: &Progress,
+    complete: bool,
+) -> Summary {
+    let cells: Vec<_> = table.rows.iter().map(Row::cells).collect();
+    let errors: Vec<&String> = cells.iter().filter_map(|c| c.get("error").filter(|e| !e.is_empty())).collect();
+    Summary {
+        out: args.out.clone(),
+        points: table.definition.grid.len(),
+        shard: args.shard.map(|s| format!("{}/{}", s.number, s.count)),
+        in_shard,
+        computed: progress.computed(),
+        reused,
+        complete,
+        gamma_clipped: cells.iter().filter(|c| c.get("gamma_requested").is_some_and(|g| !g.is_empty())).count(),
+        failed: errors.len(),
+        first_error: errors.first().map(|e| e.to_string()),
+        contact_loss_onset: builtin::onsets(&table.definition.grid, &contact_loss(table, &cells)),
+        wall_s: progress.elapsed(),
+    }
+}
+
+/// Each point's contact-loss duration (ms), None for a failed point.
+fn contact_loss(
+    table: &StudyTable,
+    cells: &[std::collections::BTreeMap<&'static str, String>],
+) -> Vec<(usize, Option<f64>)> {
+    table
+        .rows
+        .iter()
+        .zip(cells)
+        .map(|(r, c)| (r.index, c.get("contact_loss_ms").and_then(|v| v.parse().ok())))
+        .collect()
+}
+
+fn text(s: &Summary, out: &mut dyn Write) -> std::io::Result<()> {
+    let shard = s.shard.as_ref().map_or(String::new(), |sh| format!(" (shard {sh}: {} points)", s.in_shard));
+    writeln!(
+        out,
+        "study         {} points{shard} in {}",
+        s.points,
+        s.out.display()
+    )?;
+    writeln!(
+        out,
+        "computed      {} now, {} already in the file, {:.1} s{}",
+        s.computed,
+        s.reused,
+        s.wall_s,
+        if s.complete { "" } else { " (cancelled: incomplete)" }
+    )?;
+    if s.gamma_clipped > 0 {
+        writeln!(
+            out,
+            "γ clipped     at {} points to the feasible band (column gamma_requested)",
+            s.gamma_clipped
+        )?;
+    }
+    if let Some(e) = &s.first_error {
+        writeln!(out, "failed        {} points; first: {e}", s.failed)?;
+    }
+    for onset in &s.contact_loss_onset {
+        match onset.speed_kmh {
+            Some(v) => writeln!(
+                out,
+                "regimes       {}: contact loss from {v} km/h (subcritical below, transcritical above)",
+                onset.curve
+            )?,
+            None => writeln!(out, "regimes       {}: no contact loss (subcritical throughout)", onset.curve)?,
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,148 @@
+//! A study table as a [`Figure`]: curves for a 1-D study (and for a 2-D study with a named axis or
+//! when asked, one curve per value of the other axis: the cuts), a heatmap for a 2-D study of two
+//! numeric axes. The CLI's `plot` and the explorer's study panel draw and export the same figure.
+
+use super::figure::{Figure, Series, SeriesKind};
+use super::study_file::{COLUMNS, StudyTable};
+use crate::studies::{Axis, Value};
+
+/// Colours of successive curves (Tableau 10).
+const CURVE_COLORS: [[u8; 3]; 8] = [
+    [78, 121, 167],
+    [242, 142, 43],
+    [225, 87, 89],
+    [118, 183, 178],
+    [89, 161, 79],
+    [237, 201, 72],
+    [176, 122, 161],
+    [156, 117, 95],
+];
+
+/// How a 2-D study is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Layout {
+    /// A heatmap when both axes are numeric, else curves along the numeric axis.
+    #[default]
+    Auto,
+    /// Curves along axis `along` (0 or 1), one per value of the other axis.
+    Curves { along: usize },
+}
+
+/// Columns a figure can show: the numeric outputs of a study file.
+pub const VALUE_COLUMNS: [&str; 8] = [
+    "p1_kn",
+    "p1_time_ms",
+    "min_force_kn",
+    "contact_loss_ms",
+    "static_load_kn",
+    "p2_kn",
+    "p2_jenkins_kn",
+    "dip_angle_mrad",
+];
+
+/// The figure of `value` (one of [`VALUE_COLUMNS`]) over the study's grid. Points not yet computed or
+/// failed are left out (gaps in curves, blank cells).
+pub fn study_figure(table: &StudyTable, value: &str, layout: Layout) -> Result<Figure, String> {
+    if !VALUE_COLUMNS.contains(&value) {
+        return Err(format!("cannot plot '{value}': use one of {}", VALUE_COLUMNS.join(", ")));
+    }
+    debug_assert!(COLUMNS.contains(&value));
+    let grid = &table.definition.grid;
+    let mut values = vec![f64::NAN; grid.len()];
+    for row in &table.rows {
+        if let Some(v) = row.cells().get(value).and_then(|v| v.parse::<f64>().ok()) {
+            values[row.index] = v;
+        }
+    }
+    let axes = &grid.axes;
+    let numeric = |a: &Axis| a.values.iter().all(|v| v.number().is_some());
+    let title_axes: Vec<&str> = axes.iter().map(|a| a.variable.column()).collect();
+    let mut figure = Figure {
+        title: format!("{value} over {}", title_axes.join(" × ")),
+        ..Figure::default()
+    };
+    let along = match (axes.len(), layout) {
+        (1, _) => 0,
+        (_, Layout::Curves { along }) => along.min(1),
+        (_, Layout::Auto) if numeric(&axes[0]) && numeric(&axes[1]) => {
+            heatmap(&mut figure, axes, &values, value);
+            return Ok(figure);
+        }
+        (_, Layout::Auto) => usize::from(!numeric(&axes[0])),
+    };
+    let x_axis = &axes[along];
+    figure.x_label = x_axis.variable.column().to_string();
+    figure.y_label = value.to_string();
+    // x positions: the values, or their order for a named axis.
+    let x_of = |i: usize, v: &Value| v.number().unwrap_or(i as f64);
+    let curves: Vec<Option<&Value>> = if axes.len() == 2 {
+        axes[1 - along].values.iter().map(Some).collect()
+    } else {
+        vec![None]
+    };
+    for (c, curve) in curves.iter().enumerate() {
+        let points: Vec<[f64; 2]> = x_axis
+            .values
+            .iter()
+            .enumerate()
+            .filter_map(|(i, v)| {
+                let index = match axes.len() {
+                    1 => i,
+                    _ if along == 0 => i * axes[1].values.len() + c,
+                    _ => c * axes[1].values.len() + i,
+                };
+                let y = values[index];
+                y.is_finite().then(|| [x_of(i, v), y])
+            })
+            .collect();
+        let name = match curve {
+            Some(v) => format!("{}={v}", axes[1 - along].variable.column()),
+            None => value.to_string(),
+        };
+        figure.series.push(Series {
+            name,
+            points,
+            color: CURVE_COLORS[c % CURVE_COLORS.len()],
+            kind: SeriesKind::Line,
+        });
+    }
+    if !numeric(x_axis) {
+        let names: Vec<String> = x_axis.values.iter().map(Value::to_string).collect();
+        figure.x_label = format!("{} (0 … {}: {})", figure.x_label, names.len() - 1, names.join(", "));
+    }
+    Ok(figure)
+}
+
+fn heatmap(figure: &mut Figure, axes: &[Axis], values: &[f64], value: &str) {
+    let xs: Vec<f64> = axes[0].values.iter().filter_map(Value::number).collect();
+    let ys: Vec<f64> = axes[1].values.iter().filter_map(Value::number).collect();
+    let spacing = |v: &[f64]| {
+        let mut sorted = v.to_vec();
+        sorted.sort_by(f64::total_cmp);
+        sorted.windows(2).map(|w| w[1] - w[0]).fold(f64::INFINITY, f64::min)
+    };
+    let cell = [spacing(&xs), spacing(&ys)].map(|s| if s.is_finite() { s } else { 1.0 });
+    let finite: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
+    let range = [
+        finite.iter().copied().fold(f64::INFINITY, f64::min),
+        finite.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+    ];
+    let points: Vec<[f64; 2]> = xs.iter().flat_map(|&x| ys.iter().map(move |&y| [x, y])).collect();
+    figure.x_label = axes[0].variable.column().to_string();
+    figure.y_label = axes[1].variable.column().to_string();
+    let shown = if range[0].is_finite() {
+        format!("{value} {:.4} … {:.4}", range[0], range[1])
+    } else {
+        format!("{value} (no points yet)")
+    };
+    figure.series.push(Series {
+        name: shown,
+        points,
+        color: [253, 231, 37],
+        kind: SeriesKind::Heat {
+            values: values.to_vec(),
+            cell,
+            range,
+        },
+    });
+}

@@ -1,0 +1,287 @@
+//! From a study's base run and one grid point's values to the run of that point: the simulation, the
+//! flat and the speed, with γ clipped to the point's feasible band.
+
+use super::grid::{Value, Variable};
+use crate::dynamics::params::ImpactPosition;
+use crate::dynamics::{FlatInput, FlatSource, InputMode, Simulation, validate};
+use crate::geometry::baselines::{Baseline, MODEL_NAMES};
+use crate::geometry::domain::gamma_bounds;
+use crate::geometry::{FlatDims, FlatGeometry, FlatParams, FlatSurface, Stage};
+use crate::units::{kmh_to_mps, mm_to_m, mps_to_kmh};
+use std::sync::Arc;
+
+/// What the wheel carries.
+#[derive(Clone)]
+pub enum FlatChoice {
+    /// The analytical flat of the run's parameters.
+    Model,
+    /// A Table 1 model (one of [`MODEL_NAMES`]) made comparable to the run's flat.
+    Baseline(String),
+    /// A given surface (a reconstruction), whatever the parameters.
+    Surface(Arc<dyn FlatGeometry + Send + Sync>),
+    /// A smooth wheel.
+    None,
+}
+
+impl FlatChoice {
+    /// The flat of `params`. Fails when the parameters are not a valid flat or the model is unknown.
+    pub fn source(&self, params: &FlatParams) -> Result<FlatSource, String> {
+        match self {
+            FlatChoice::None => Ok(FlatSource::None),
+            FlatChoice::Surface(surface) => Ok(FlatSource::Geometry(Arc::clone(surface))),
+            FlatChoice::Model => {
+                let surface = FlatSurface::new(params).map_err(|e| e.to_string())?;
+                Ok(FlatSource::Geometry(Arc::new(surface)))
+            }
+            FlatChoice::Baseline(name) => {
+                let surface = FlatSurface::new(params).map_err(|e| e.to_string())?;
+                Baseline::comparable(name, &surface)
+                    .map(FlatSource::Baseline)
+                    .ok_or_else(|| format!("unknown model '{name}': use {} or none", MODEL_NAMES.join(", ")))
+            }
+        }
+    }
+}
+
+/// The wear stages as the `model` axis names them, with their (β, γ): the new flat, and the shipped
+/// edge-worn (presets/edge-worn-0.6mm.json) and completely worn (presets/completely-worn-0.6mm.json,
+/// γ = β/2 just above β_C = 1.8) flats.
+pub const STAGES: [(&str, Stage, f64, f64); 3] = [
+    ("new", Stage::New, 1.0, 0.0),
+    ("edge-worn", Stage::EdgeWorn, 2.0, 0.8),
+    ("completely-worn", Stage::CompletelyWorn, 1.82, 0.91),
+];
+
+/// Every name the `model` axis takes.
+pub fn model_names() -> Vec<&'static str> {
+    let mut names = vec!["flat"];
+    names.extend(STAGES.iter().map(|s| s.0));
+    names.extend(MODEL_NAMES);
+    names.extend(["surface", "none"]);
+    names
+}
+
+/// The run every point starts from.
+#[derive(Clone)]
+pub struct StudyBase {
+    pub sim: Simulation,
+    /// The flat's parameters (also the reference a Table 1 model is made comparable to).
+    pub params: FlatParams,
+    pub flat: FlatChoice,
+    pub mode: InputMode,
+    /// Lateral position of the section under the contact, m.
+    pub lateral_offset: f64,
+    /// m/s.
+    pub speed: f64,
+}
+
+/// The inputs of one point as they went into its run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PointInputs {
+    pub speed_kmh: f64,
+    pub params: FlatParams,
+    /// The γ asked for, when it lay outside the feasible band and was clipped to it.
+    pub gamma_requested: Option<f64>,
+    /// The `model` name of what the wheel carried.
+    pub model: String,
+    pub impact_at: ImpactPosition,
+}
+
+/// One point's run.
+#[derive(Clone)]
+pub struct PointRun {
+    pub sim: Simulation,
+    pub flat: FlatInput,
+    /// m/s.
+    pub speed: f64,
+    pub inputs: PointInputs,
+}
+
+/// A point that cannot be run, and why (recorded in its row, not fatal to the study).
+pub type PointError = String;
+
+impl StudyBase {
+    /// The run of a point with these values; the inputs are returned even when the run cannot be
+    /// built, so the failed row still says where it was.
+    pub fn point(&self, assignments: &[(Variable, &Value)]) -> (PointInputs, Result<PointRun, PointError>) {
+        let mut params = self.params;
+        let mut sim = self.sim.clone();
+        let mut speed = self.speed;
+        let mut flat = self.flat.clone();
+        let mut model = match &self.flat {
+            FlatChoice::Model => "flat".to_string(),
+            FlatChoice::Baseline(name) => name.clone(),
+            FlatChoice::Surface(_) => "surface".to_string(),
+            FlatChoice::None => "none".to_string(),
+        };
+        let mut problems = Vec::new();
+        let mut gamma = None;
+        let mut gamma_frac = None;
+        let mut stage_shape = None;
+        for &(variable, value) in assignments {
+            let x = value.number();
+            match (variable, x) {
+                (Variable::SpeedKmh, Some(v)) => speed = kmh_to_mps(v),
+                (Variable::DepthMm, Some(d)) => params.depth = mm_to_m(d),
+                (Variable::Alpha, Some(a)) => params.alpha = a,
+                (Variable::Beta, Some(b)) => params.beta = b,
+                (Variable::Gamma, Some(g)) => gamma = Some(g),
+                (Variable::GammaFrac, Some(f)) => gamma_frac = Some(f),
+                (Variable::ImpactAt, _) => match impact(value) {
+                    Ok(at) => sim.run.impact_at = at,
+                    Err(e) => problems.push(e),
+                },
+                (Variable::Model, _) => match model_choice(&value.to_string(), &self.flat) {
+                    Ok((choice, shape)) => {
+                        model = value.to_string();
+                        flat = choice;
+                        stage_shape = shape;
+                    }
+                    Err(e) => problems.push(e),
+                },
+                (v, None) => problems.push(format!("{} takes numbers, not '{value}'", v.name())),
+            }
+        }
+        if let Some((beta, g)) = stage_shape {
+            params.beta = beta;
+            gamma = gamma.or(Some(g));
+        }
+        let requested = gamma.unwrap_or(params.gamma);
+        let geometric = !matches!(flat, FlatChoice::Surface(_) | FlatChoice::None);
+        let mut gamma_requested = None;
+        if geometric {
+            match feasible_gamma(&params, requested, gamma_frac) {
+                Ok(g) => {
+                    if gamma_frac.is_none() && g != requested {
+                        gamma_requested = Some(requested);
+                    }
+                    params.gamma = g;
+                }
+                Err(e) => problems.push(e),
+            }
+        }
+        if let Err(e) = validate::speed(speed) {
+            problems.push(format!("speed {} km/h: {e}", mps_to_kmh(speed)));
+        }
+        let inputs = PointInputs {
+            speed_kmh: mps_to_kmh(speed),
+            params,
+            gamma_requested,
+            model,
+            impact_at: sim.run.impact_at,
+        };
+        if !problems.is_empty() {
+            return (inputs, Err(problems.join("; ")));
+        }
+        let run = flat.source(&params).map(|source| PointRun {
+            sim,
+            flat: FlatInput {
+                source,
+                mode: self.mode,
+                lateral_offset: self.lateral_offset,
+            },
+            speed,
+            inputs: inputs.clone(),
+        });
+        (inputs, run)
+    }
+}
+
+fn impact(value: &Value) -> Result<ImpactPosition, String> {
+    let at = match value {
+        Value::Name(n) if n == "support" => ImpactPosition::Support,
+        Value::Name(n) if n == "midspan" => ImpactPosition::Midspan,
+        Value::Name(n) => return Err(format!("impact-at '{n}' is not support, midspan or a fraction")),
+        Value::Number(fraction) => ImpactPosition::Fraction { fraction: *fraction },
+    };
+    validate::impact_at(at).map_err(|e| e.to_string())?;
+    Ok(at)
+}
+
+/// The flat a `model` name stands for, and the (β, γ) it sets for a wear stage.
+fn model_choice(name: &str, base: &FlatChoice) -> Result<(FlatChoice, Option<(f64, f64)>), String> {
+    if let Some(&(_, _, beta, gamma)) = STAGES.iter().find(|s| s.0 == name) {
+        return Ok((FlatChoice::Model, Some((beta, gamma))));
+    }
+    match name {
+        "flat" => Ok((FlatChoice::Model, None)),
+        "none" => Ok((FlatChoice::None, None)),
+        "surface" => match base {
+            FlatChoice::Surface(_) => Ok((base.clone(), None)),
+            _ => Err("model 'surface' needs a --surface file".into()),
+        },
+        _ if MODEL_NAMES.contains(&name) => Ok((FlatChoice::Baseline(name.to_string()), None)),
+        _ => Err(format!("unknown model '{name}': use {}", model_names().join(", "))),
+    }
+}
+
+/// γ inside the feasible band at the parameters' β: the requested γ clipped to it, or the point at
+/// `frac` (0 … 1) across it.
+fn feasible_gamma(params: &FlatParams, requested: f64, frac: Option<f64>) -> Result<f64, String> {
+    let dims = FlatDims::of(params).map_err(|e| e.to_string())?;
+    let band = gamma_bounds(&dims, params.beta).ok_or_else(|| {
+        format!(
+            "no feasible γ at β = {} for d = {} mm, α = {}",
+            params.beta,
+            crate::units::m_to_mm(params.depth),
+            params.alpha
+        )
+    })?;
+    match frac {
+        Some(f) if !(0.0..=1.0).contains(&f) => Err(format!("gamma-frac {f} is outside 0 … 1")),
+        Some(f) => Ok(band.lower + f * (band.upper - band.lower)),
+        None => Ok(requested.clamp(band.lower, band.upper)),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn base() -> StudyBase {
+        StudyBase {
+            sim: Simulation::default(),
+            params: FlatParams {
+                beta: 2.0,
+                gamma: 0.8,
+                ..FlatParams::default()
+            },
+            flat: FlatChoice::Model,
+            mode: InputMode::RadiusDeviation,
+            lateral_offset: 0.0,
+            speed: kmh_to_mps(120.0),
+        }
+    }
+
+    #[test]
+    fn gamma_is_clipped_to_the_band_and_reported() {
+        let dims = FlatDims::of(&base().params).unwrap();
+        let band = gamma_bounds(&dims, 2.0).unwrap();
+        let (inputs, run) = base().point(&[(Variable::Gamma, &Value::Number(0.1))]);
+        assert!(run.is_ok());
+        assert_eq!(inputs.params.gamma, band.lower);
+        assert_eq!(inputs.gamma_requested, Some(0.1));
+        let (inputs, _) = base().point(&[(Variable::Gamma, &Value::Number(0.9))]);
+        assert_eq!((inputs.params.gamma, inputs.gamma_requested), (0.9, None));
+        let (inputs, _) = base().point(&[(Variable::GammaFrac, &Value::Number(1.0))]);
+        assert_eq!(inputs.params.gamma, band.upper);
+        // β moved alone: the base γ is clipped into the new band (β = 1 allows γ = 0 only).
+        let (inputs, _) = base().point(&[(Variable::Beta, &Value::Number(1.0))]);
+        assert_eq!((inputs.params.gamma, inputs.gamma_requested), (0.0, Some(0.8)));
+    }
+
+    #[test]
+    fn stages_and_models_set_the_flat() {
+        let (inputs, run) = base().point(&[(Variable::Model, &Value::Name("new".into()))]);
+        assert_eq!((inputs.params.beta, inputs.params.gamma), (1.0, 0.0));
+        assert!(matches!(run.unwrap().flat.source, FlatSource::Geometry(_)));
+        let (_, run) = base().point(&[(Variable::Model, &Value::Name("haversine".into()))]);
+        assert!(matches!(run.unwrap().flat.source, FlatSource::Baseline(_)));
+        let (_, run) = base().point(&[(Variable::Model, &Value::Name("sinus".into()))]);
+        assert!(run.err().unwrap().contains("unknown model 'sinus'"));
+        let (_, run) = base().point(&[(Variable::ImpactAt, &Value::Number(1.5))]);
+        assert!(run.is_err());
+        let (inputs, run) = base().point(&[(Variable::SpeedKmh, &Value::Number(-5.0))]);
+        assert!(run.err().unwrap().contains("speed -5 km/h"), "{inputs:?}");
+    }
+}
