@@ -14,6 +14,7 @@ mod presets;
 mod preview;
 mod reconstruction;
 mod sections;
+mod studies;
 pub mod session;
 pub mod view3d;
 
@@ -66,6 +67,7 @@ impl WheelflatApp {
                 cc.wgpu_render_state.as_ref(),
             )),
             Box::new(dynamics::DynamicsWorkspace::default()),
+            Box::new(studies::StudiesWorkspace::default()),
             Box::new(guide::GuideWorkspace),
         ];
         Self {

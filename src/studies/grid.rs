@@ -240,10 +240,7 @@ pub struct Grid {
 
 impl Grid {
     pub fn new(axes: Vec<Axis>) -> Result<Self, StudyError> {
-        let bad = |reason: &str| StudyError::Vary {
-            spec: axes.iter().map(|a| a.variable.name()).collect::<Vec<_>>().join(", "),
-            reason: reason.to_string(),
-        };
+        let bad = |reason: &str| StudyError::Grid(format!("--vary: {reason}"));
         match axes.len() {
             0 => return Err(bad("a study varies at least one parameter (--vary NAME=…)")),
             1 | 2 => {}

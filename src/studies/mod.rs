@@ -19,6 +19,8 @@ pub use runner::{PointResult, Progress, RunEnd, Study, run_points};
 pub enum StudyError {
     #[error("--vary {spec}: {reason}")]
     Vary { spec: String, reason: String },
+    #[error("{0}")]
+    Grid(String),
     #[error("cannot start the worker threads: {0}")]
     Threads(String),
     #[error("cannot write a finished point: {0}")]

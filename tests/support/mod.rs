@@ -6,3 +6,4 @@ pub mod explorer;
 #[cfg(feature = "gui")]
 pub mod reconstruction_ui;
 pub mod roughness;
+pub mod study;

@@ -1,0 +1,258 @@
+//! The studies workspace: a study of one or two varied parameters set up from the current flat and
+//! dynamics, run on a worker with progress and cancel (the same runner as `wheelflat study`), its curves
+//! or heatmap filling in as points finish, and exports of the figure (PNG, SVG, CSV) and the study file.
+
+use super::Workspace;
+use super::export::export_figure;
+use super::jobs::{Outcome, Task};
+use super::plotting;
+use super::session::{Level, Session};
+use crate::dynamics::Control;
+use crate::io::figure::Figure;
+use crate::io::preset::Preset;
+use crate::io::run_record::{FlatRecord, RunInputs};
+use crate::io::study_figure::{Layout, VALUE_COLUMNS, study_figure};
+use crate::io::study_file::{Row, StudyDefinition, StudyTable};
+use crate::studies::{Axis, FlatChoice, Grid, Progress, RunEnd, Study, StudyBase, run_points};
+use crate::units::kmh_to_mps;
+use egui::RichText;
+use std::path::PathBuf;
+use std::sync::{Arc, Mutex};
+
+/// A study being run or last run, shared with its worker.
+struct Running {
+    definition: StudyDefinition,
+    rows: Arc<Mutex<Vec<Row>>>,
+    progress: Arc<Progress>,
+}
+
+pub struct StudiesWorkspace {
+    first: String,
+    second: String,
+    speed_kmh: f64,
+    value: &'static str,
+    threads: usize,
+    export_path: String,
+    task: Task<Result<RunEnd, String>>,
+    current: Option<Running>,
+    status: String,
+}
+
+impl Default for StudiesWorkspace {
+    fn default() -> Self {
+        Self {
+            first: "speed-kmh=20:400:20".into(),
+            second: "gamma-frac=0:1:0.25".into(),
+            speed_kmh: 120.0,
+            value: "p1_kn",
+            threads: 0,
+            export_path: "study.png".into(),
+            task: Task::default(),
+            current: None,
+            status: String::new(),
+        }
+    }
+}
+
+impl StudiesWorkspace {
+    /// The study the fields describe, on the current flat and dynamics.
+    fn study(&self, session: &Session) -> Result<(Study, StudyDefinition), String> {
+        let specs = [&self.first, &self.second];
+        let axes = specs
+            .iter()
+            .filter(|s| !s.trim().is_empty())
+            .map(|s| Axis::parse(s.trim()))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| e.to_string())?;
+        let grid = Grid::new(axes).map_err(|e| e.to_string())?;
+        let sim = session.simulation.clone();
+        let base = StudyBase {
+            sim: sim.clone(),
+            params: session.params,
+            flat: FlatChoice::Model,
+            mode: Default::default(),
+            lateral_offset: 0.0,
+            speed: kmh_to_mps(self.speed_kmh),
+        };
+        let record = RunInputs {
+            wheelflat_version: RunInputs::this_version(),
+            preset: Preset::new("explorer", "the explorer's current parameters", &session.params).with_simulation(&sim),
+            flat: FlatRecord::Model,
+            input: base.mode,
+            section_mm: 0.0,
+            speed_kmh: self.speed_kmh,
+        };
+        Ok((Study { base, grid: grid.clone() }, StudyDefinition { grid, base: record }))
+    }
+
+    fn start(&mut self, ctx: &egui::Context, session: &mut Session) {
+        let (study, definition) = match self.study(session) {
+            Ok(s) => s,
+            Err(e) => {
+                session.inform(Level::Error, format!("study: {e}"));
+                return;
+            }
+        };
+        let rows = Arc::new(Mutex::new(Vec::new()));
+        let progress = Arc::new(Progress::default());
+        progress.start(0, study.grid.len());
+        let (sink_rows, worker_progress) = (Arc::clone(&rows), Arc::clone(&progress));
+        let threads = (self.threads > 0).then_some(self.threads);
+        let p2_cutoff = study.base.sim.run.p2_cutoff_hz;
+        let wake = ctx.clone();
+        self.task.start_controlled(ctx, move |control: &Control| {
+            let all: Vec<usize> = (0..study.grid.len()).collect();
+            run_points(&study, &all, threads, control, &worker_progress, |result| {
+                sink_rows
+                    .lock()
+                    .unwrap_or_else(|e| e.into_inner())
+                    .push(Row::of(result, p2_cutoff));
+                wake.request_repaint();
+                Ok(())
+            })
+            .map_err(|e| e.to_string())
+        });
+        self.current = Some(Running {
+            definition,
+            rows,
+            progress,
+        });
+        self.status = "running".into();
+    }
+
+    fn poll(&mut self, session: &mut Session) {
+        let Some(result) = self.task.poll() else { return };
+        self.status = match result {
+            Ok(Ok(RunEnd::Complete)) => "done".into(),
+            Ok(Ok(RunEnd::Cancelled)) => "cancelled: the points finished so far are kept".into(),
+            Ok(Err(e)) | Err(e) => {
+                session.inform(Level::Error, format!("study failed: {e}"));
+                format!("failed: {e}")
+            }
+        };
+    }
+
+    /// The table of the points finished so far.
+    fn table(&self) -> Option<StudyTable> {
+        let c = self.current.as_ref()?;
+        let rows = c.rows.lock().unwrap_or_else(|e| e.into_inner()).clone();
+        Some(StudyTable {
+            definition: c.definition.clone(),
+            rows,
+        })
+    }
+
+    fn figure(&self) -> Option<Figure> {
+        study_figure(&self.table()?, self.value, Layout::Auto).ok()
+    }
+
+    fn setup_ui(&mut self, ui: &mut egui::Ui, session: &mut Session) {
+        egui::Grid::new("study setup").num_columns(2).show(ui, |ui| {
+            let first = ui.label("Vary");
+            ui.text_edit_singleline(&mut self.first)
+                .labelled_by(first.id)
+                .on_hover_text("NAME=START:STOP:STEP or NAME=v1,v2,…: speed-kmh, depth-mm, alpha, beta, gamma, gamma-frac, impact-at, model");
+            ui.end_row();
+            let second = ui.label("and (optional)");
+            ui.text_edit_singleline(&mut self.second).labelled_by(second.id);
+            ui.end_row();
+            let speed = ui.label("Speed when not varied");
+            ui.add(egui::DragValue::new(&mut self.speed_kmh).range(1.0..=500.0).suffix(" km/h"))
+                .labelled_by(speed.id);
+            ui.end_row();
+            let threads = ui.label("Threads (0: all cores)");
+            ui.add(egui::DragValue::new(&mut self.threads).range(0..=256)).labelled_by(threads.id);
+            ui.end_row();
+        });
+        ui.horizontal(|ui| {
+            if ui.button("Run study").on_hover_text("On the current flat and dynamics").clicked() {
+                self.start(ui.ctx(), session);
+            }
+            let busy = self.task.busy();
+            if ui.add_enabled(busy && !self.task.cancelling(), egui::Button::new("Cancel")).clicked() {
+                self.task.cancel();
+            }
+            if let Some(c) = &self.current {
+                let p = &c.progress;
+                let fraction = if p.total() > 0 { p.done() as f32 / p.total() as f32 } else { 0.0 };
+                ui.add(egui::ProgressBar::new(fraction).desired_width(240.0).text(p.describe()));
+            }
+            ui.label(RichText::new(&self.status).small());
+        });
+    }
+
+    fn export_ui(&mut self, ui: &mut egui::Ui, session: &mut Session) {
+        ui.horizontal(|ui| {
+            let show = ui.label("Show");
+            egui::ComboBox::from_id_salt("study value")
+                .selected_text(self.value)
+                .show_ui(ui, |ui| {
+                    for v in VALUE_COLUMNS {
+                        ui.selectable_value(&mut self.value, v, v);
+                    }
+                })
+                .response
+                .labelled_by(show.id);
+            let path = ui.label("Export to");
+            ui.text_edit_singleline(&mut self.export_path).labelled_by(path.id);
+            let target = PathBuf::from(self.export_path.trim());
+            if ui.button("Export plot").on_hover_text(".png, .svg or .csv").clicked()
+                && let Some(figure) = self.figure()
+            {
+                export_figure(session, figure, target.clone());
+            }
+            if ui.button("Save study file").on_hover_text("The study's rows as `wheelflat study` writes them").clicked()
+                && let Some(table) = self.table()
+            {
+                let path = target.with_extension("csv");
+                session.jobs.spawn("save study", move || match table.write_sorted(&path) {
+                    Ok(()) => Outcome::Wrote(path),
+                    Err(e) => Outcome::Failed(e.to_string()),
+                });
+            }
+        });
+    }
+}
+
+impl Workspace for StudiesWorkspace {
+    fn title(&self) -> &'static str {
+        "Studies"
+    }
+
+    fn ui(&mut self, ui: &mut egui::Ui, session: &mut Session) {
+        self.poll(session);
+        self.setup_ui(ui, session);
+        self.export_ui(ui, session);
+        ui.separator();
+        let Some(figure) = self.figure() else {
+            ui.label("Set up a study of one or two parameters and run it; the plot fills in as points finish.");
+            return;
+        };
+        let hover = figure.clone();
+        egui_plot::Plot::new("study plot")
+            .label_formatter(move |pos| Some(hover_text(&hover, pos)))
+            .x_axis_label(figure.x_label.clone())
+            .y_axis_label(figure.y_label.clone())
+            .legend(egui_plot::Legend::default())
+            .show(ui, |plot_ui| plotting::draw(plot_ui, &figure));
+    }
+}
+
+/// The hover label: the point and, over a heatmap cell, its value.
+fn hover_text(figure: &Figure, pos: &egui_plot::HoverPosition<'_>) -> String {
+    let (name, p) = match pos {
+        egui_plot::HoverPosition::NearDataPoint { plot_name, position, .. } => (*plot_name, *position),
+        egui_plot::HoverPosition::Elsewhere { position } => ("", *position),
+    };
+    let (xl, yl) = (&figure.x_label, &figure.y_label);
+    for s in &figure.series {
+        if let crate::io::figure::SeriesKind::Heat { values, cell, .. } = &s.kind {
+            let inside = |c: &[f64; 2]| (c[0] - p.x).abs() <= 0.5 * cell[0] && (c[1] - p.y).abs() <= 0.5 * cell[1];
+            if let Some((c, v)) = s.points.iter().zip(values).find(|(c, _)| inside(c)) {
+                let value = if v.is_finite() { format!("{v:.4}") } else { "not yet computed".into() };
+                return format!("{xl} = {}\n{yl} = {}\n{value}", c[0], c[1]);
+            }
+        }
+    }
+    format!("{name}\n{xl} = {:.3}\n{yl} = {:.3}", p.x, p.y)
+}

@@ -1,0 +1,117 @@
+//! The study runner and its file: the thread count does not change the results, a cancelled study
+//! leaves a valid partial file that a rerun completes, and a study's points are the single runs.
+
+mod support;
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+use wheelflat::dynamics::{Control, simulate};
+use wheelflat::io::preset::Preset;
+use wheelflat::io::run_record::{FlatRecord, RunInputs};
+use wheelflat::io::study_file::{Row, StudyDefinition, StudyTable, StudyWriter};
+use wheelflat::studies::{Axis, FlatChoice, Grid, Progress, RunEnd, Study, StudyBase, run_points};
+
+fn small_study(dir: &std::path::Path) -> (Study, StudyDefinition) {
+    let preset = Preset::load(&support::study::small_preset(dir)).unwrap();
+    let grid = Grid::new(vec![
+        Axis::parse("speed-kmh=80,160,240").unwrap(),
+        Axis::parse("model=new,edge-worn").unwrap(),
+    ])
+    .unwrap();
+    let study = Study {
+        base: StudyBase {
+            sim: preset.simulation(),
+            params: preset.params(),
+            flat: FlatChoice::Model,
+            mode: Default::default(),
+            lateral_offset: 0.0,
+            speed: 30.0,
+        },
+        grid: grid.clone(),
+    };
+    let base = RunInputs {
+        wheelflat_version: RunInputs::this_version(),
+        preset: preset.clone().with_simulation(&study.base.sim),
+        flat: FlatRecord::Model,
+        input: Default::default(),
+        section_mm: 0.0,
+        speed_kmh: 108.0,
+    };
+    (study, StudyDefinition { grid, base })
+}
+
+fn rows(study: &Study, threads: usize) -> Vec<String> {
+    let all: Vec<usize> = (0..study.grid.len()).collect();
+    let mut rows = Vec::new();
+    let end = run_points(study, &all, Some(threads), &Control::default(), &Progress::default(), |r| {
+        rows.push(Row::of(r, 100.0));
+        Ok(())
+    })
+    .unwrap();
+    assert_eq!(end, RunEnd::Complete);
+    rows.sort_by_key(|r| r.index);
+    rows.into_iter().map(|r| r.line).collect()
+}
+
+#[test]
+fn thread_count_does_not_change_the_results_and_points_are_single_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let (study, _) = small_study(dir.path());
+    let one = rows(&study, 1);
+    let two = rows(&study, 2);
+    assert_eq!(one.len(), 6);
+    assert_eq!(one, two);
+    // Point 3 (160 km/h, edge-worn) against a run built by hand.
+    let mut sim = study.base.sim.clone();
+    sim.run.impact_at = study.base.sim.run.impact_at;
+    let params = wheelflat::geometry::FlatParams {
+        beta: 2.0,
+        gamma: 0.8,
+        ..study.base.params
+    };
+    let flat = wheelflat::dynamics::FlatInput {
+        source: FlatChoice::Model.source(&params).unwrap(),
+        mode: Default::default(),
+        lateral_offset: 0.0,
+    };
+    let run = simulate(&sim, &flat, 160.0 / 3.6, &Control::default()).unwrap();
+    let p1_kn: f64 = one[3].split(',').nth(10).unwrap().parse().unwrap();
+    assert_eq!(p1_kn, run.summary.p1 * 1e-3);
+}
+
+#[test]
+fn a_cancelled_study_leaves_a_valid_partial_file_that_a_rerun_completes() {
+    let dir = tempfile::tempdir().unwrap();
+    let (study, definition) = small_study(dir.path());
+    let path = dir.path().join("study.csv");
+    let (mut writer, have) = StudyWriter::open(&path, &definition).unwrap();
+    assert!(have.is_empty());
+    let all: Vec<usize> = (0..study.grid.len()).collect();
+    let control = Control::default();
+    let end = run_points(&study, &all, Some(1), &control, &Progress::default(), |r| {
+        writer.append(&Row::of(r, 100.0))?;
+        control.cancel();
+        Ok(())
+    })
+    .unwrap();
+    assert_eq!(end, RunEnd::Cancelled);
+    drop(writer);
+    let partial = StudyTable::read(&path).unwrap();
+    assert!(
+        !partial.rows.is_empty() && partial.rows.len() < study.grid.len(),
+        "{} rows",
+        partial.rows.len()
+    );
+    // The rerun opens the same study, computes only the missing points.
+    let (mut writer, have) = StudyWriter::open(&path, &definition).unwrap();
+    let done: Vec<usize> = have.iter().map(|r| r.index).collect();
+    let todo: Vec<usize> = all.iter().copied().filter(|i| !done.contains(i)).collect();
+    let computed = AtomicUsize::new(0);
+    run_points(&study, &todo, None, &Control::default(), &Progress::default(), |r| {
+        computed.fetch_add(1, Ordering::Relaxed);
+        writer.append(&Row::of(r, 100.0))
+    })
+    .unwrap();
+    assert_eq!(computed.load(Ordering::Relaxed), study.grid.len() - done.len());
+    let table = StudyTable::read(&path).unwrap();
+    assert_eq!(table.indices().len(), study.grid.len());
+}
