@@ -26,6 +26,15 @@ fn ok(dir: &Path, args: &[&str]) -> String {
     String::from_utf8(out.stdout).unwrap()
 }
 
+/// A number of JSON text as written, parsed exactly (serde_json's own parser may round the last digit).
+fn json_number(text: &str, field: &str) -> f64 {
+    let key = format!("\"{field}\": ");
+    let start = text.find(&key).unwrap_or_else(|| panic!("no {field} in {text}")) + key.len();
+    let rest = &text[start..];
+    let end = rest.find([',', '\n', '}']).unwrap();
+    rest[..end].trim().parse().unwrap()
+}
+
 fn json(dir: &Path, args: &[&str]) -> serde_json::Value {
     serde_json::from_str(&ok(dir, args)).expect("valid JSON")
 }
@@ -78,7 +87,7 @@ fn slurm_array_example_merges_to_the_single_run_byte_for_byte() {
     for row in text.lines().skip(2) {
         let cells: Vec<&str> = row.split(',').collect();
         let cell = |name: &str| cells[header.iter().position(|h| *h == name).unwrap()];
-        let run = json(
+        let run = ok(
             d,
             &[
                 "simulate",
@@ -91,11 +100,10 @@ fn slurm_array_example_merges_to_the_single_run_byte_for_byte() {
                 cell("gamma"),
             ],
         );
-        for field in ["p1_kn", "min_force_kn", "contact_loss_ms", "static_load_kn", "p2_kn", "p1_time_ms"] {
+        for field in ["p1_kn", "min_force_kn", "contact_loss_ms", "static_load_kn", "p2_kn", "p1_time_ms", "steps"] {
             let study: f64 = cell(field).parse().unwrap();
-            assert_eq!(study, run[field].as_f64().unwrap(), "{field} of {}", cell("key"));
+            assert_eq!(study, json_number(&run, field), "{field} of {}", cell("key"));
         }
-        assert_eq!(cell("steps"), run["steps"].to_string());
     }
     // γ = 0.5 lies below the band at β = 2 and was clipped, which the row says.
     let clipped = text.lines().filter(|l| l.contains(",0.5,flat,")).count();
