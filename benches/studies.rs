@@ -11,7 +11,14 @@ use wheelflat::studies::builtin::axes;
 use wheelflat::studies::{Axis, FlatChoice, Grid, Progress, Study, StudyBase, run_points};
 
 fn map_study() -> Study {
-    let grid = Grid::new(axes("speed-gamma").unwrap().iter().map(|s| Axis::parse(s).unwrap()).collect()).unwrap();
+    let grid = Grid::new(
+        axes("speed-gamma")
+            .unwrap()
+            .iter()
+            .map(|s| Axis::parse(s).unwrap())
+            .collect(),
+    )
+    .unwrap();
     Study {
         base: StudyBase {
             sim: Simulation::default(),

@@ -42,10 +42,17 @@ fn small_study(dir: &std::path::Path) -> (Study, StudyDefinition) {
 fn rows(study: &Study, threads: usize) -> Vec<String> {
     let all: Vec<usize> = (0..study.grid.len()).collect();
     let mut rows = Vec::new();
-    let end = run_points(study, &all, Some(threads), &Control::default(), &Progress::default(), |r| {
-        rows.push(Row::of(r, 100.0));
-        Ok(())
-    })
+    let end = run_points(
+        study,
+        &all,
+        Some(threads),
+        &Control::default(),
+        &Progress::default(),
+        |r| {
+            rows.push(Row::of(r, 100.0));
+            Ok(())
+        },
+    )
     .unwrap();
     assert_eq!(end, RunEnd::Complete);
     rows.sort_by_key(|r| r.index);

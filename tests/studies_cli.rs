@@ -67,7 +67,10 @@ fn slurm_array_example_merges_to_the_single_run_byte_for_byte() {
     for task in 1..=8 {
         let shard = format!("{task}/8");
         let out = format!("part-{task}.csv");
-        ok(d, &[study_args(preset, &out), vec!["--shard", &shard, "--threads", "1"]].concat());
+        ok(
+            d,
+            &[study_args(preset, &out), vec!["--shard", &shard, "--threads", "1"]].concat(),
+        );
         parts.push(out);
     }
     let mut merge = vec!["merge".to_string()];
@@ -100,7 +103,15 @@ fn slurm_array_example_merges_to_the_single_run_byte_for_byte() {
                 cell("gamma"),
             ],
         );
-        for field in ["p1_kn", "min_force_kn", "contact_loss_ms", "static_load_kn", "p2_kn", "p1_time_ms", "steps"] {
+        for field in [
+            "p1_kn",
+            "min_force_kn",
+            "contact_loss_ms",
+            "static_load_kn",
+            "p2_kn",
+            "p1_time_ms",
+            "steps",
+        ] {
             let study: f64 = cell(field).parse().unwrap();
             assert_eq!(study, json_number(&run, field), "{field} of {}", cell("key"));
         }
@@ -129,14 +140,20 @@ fn an_interrupted_study_is_completed_computing_only_the_missing_points() {
     let preset = support::study::small_preset(d);
     let preset = preset.to_str().unwrap();
     let first = json(d, &[study_args(preset, "s.csv"), vec!["--json"]].concat());
-    assert_eq!((first["computed"].as_u64(), first["reused"].as_u64()), (Some(4), Some(0)));
+    assert_eq!(
+        (first["computed"].as_u64(), first["reused"].as_u64()),
+        (Some(4), Some(0))
+    );
     let whole = std::fs::read_to_string(d.join("s.csv")).unwrap();
     // Cut the file as a killed run leaves it: two rows, the second one half-written.
     let lines: Vec<&str> = whole.lines().collect();
     let cut = format!("{}\n{}\n{}\n{}", lines[0], lines[1], lines[4], &lines[2][..20]);
     std::fs::write(d.join("s.csv"), cut).unwrap();
     let again = json(d, &[study_args(preset, "s.csv"), vec!["--json"]].concat());
-    assert_eq!((again["computed"].as_u64(), again["reused"].as_u64()), (Some(3), Some(1)));
+    assert_eq!(
+        (again["computed"].as_u64(), again["reused"].as_u64()),
+        (Some(3), Some(1))
+    );
     assert_eq!(std::fs::read_to_string(d.join("s.csv")).unwrap(), whole);
     // A complete file: nothing left to compute.
     let third = json(d, &[study_args(preset, "s.csv"), vec!["--json"]].concat());
@@ -145,7 +162,15 @@ fn an_interrupted_study_is_completed_computing_only_the_missing_points() {
     // Another study on the same file is refused, naming what differs.
     let other = wheelflat(
         d,
-        &["study", "--preset", preset, "--vary", "speed-kmh=100,300", "--out", "s.csv"],
+        &[
+            "study",
+            "--preset",
+            preset,
+            "--vary",
+            "speed-kmh=100,300",
+            "--out",
+            "s.csv",
+        ],
     );
     let message = String::from_utf8_lossy(&other.stderr);
     assert!(!other.status.success());
@@ -155,7 +180,10 @@ fn an_interrupted_study_is_completed_computing_only_the_missing_points() {
     );
     let other = wheelflat(d, &[study_args(preset, "s.csv"), vec!["--dt", "1e-5"]].concat());
     let message = String::from_utf8_lossy(&other.stderr);
-    assert!(message.contains("the base run differs: base.preset.solver.dt"), "{message}");
+    assert!(
+        message.contains("the base run differs: base.preset.solver.dt"),
+        "{message}"
+    );
 }
 
 #[test]
@@ -163,7 +191,10 @@ fn bad_study_options_say_what_is_wrong() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     for (args, says) in [
-        (vec!["--vary", "speed=10:20:5"], "--vary speed=10:20:5: unknown parameter 'speed'"),
+        (
+            vec!["--vary", "speed=10:20:5"],
+            "--vary speed=10:20:5: unknown parameter 'speed'",
+        ),
         (vec!["--vary", "speed-kmh=10:20:0"], "step 0 must be positive"),
         (vec!["--vary", "gamma=0.5,x"], "'x' is not a number"),
         (vec![], "at least one parameter"),

@@ -14,8 +14,8 @@ mod presets;
 mod preview;
 mod reconstruction;
 mod sections;
-mod studies;
 pub mod session;
+mod studies;
 pub mod view3d;
 
 pub use view3d::View3d;

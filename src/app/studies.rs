@@ -82,7 +82,13 @@ impl StudiesWorkspace {
             section_mm: 0.0,
             speed_kmh: self.speed_kmh,
         };
-        Ok((Study { base, grid: grid.clone() }, StudyDefinition { grid, base: record }))
+        Ok((
+            Study {
+                base,
+                grid: grid.clone(),
+            },
+            StudyDefinition { grid, base: record },
+        ))
     }
 
     fn start(&mut self, ctx: &egui::Context, session: &mut Session) {
@@ -165,16 +171,27 @@ impl StudiesWorkspace {
             ui.end_row();
         });
         ui.horizontal(|ui| {
-            if ui.button("Run study").on_hover_text("On the current flat and dynamics").clicked() {
+            if ui
+                .button("Run study")
+                .on_hover_text("On the current flat and dynamics")
+                .clicked()
+            {
                 self.start(ui.ctx(), session);
             }
             let busy = self.task.busy();
-            if ui.add_enabled(busy && !self.task.cancelling(), egui::Button::new("Cancel")).clicked() {
+            if ui
+                .add_enabled(busy && !self.task.cancelling(), egui::Button::new("Cancel"))
+                .clicked()
+            {
                 self.task.cancel();
             }
             if let Some(c) = &self.current {
                 let p = &c.progress;
-                let fraction = if p.total() > 0 { p.done() as f32 / p.total() as f32 } else { 0.0 };
+                let fraction = if p.total() > 0 {
+                    p.done() as f32 / p.total() as f32
+                } else {
+                    0.0
+                };
                 ui.add(egui::ProgressBar::new(fraction).desired_width(240.0).text(p.describe()));
             }
             ui.label(RichText::new(&self.status).small());
@@ -201,14 +218,19 @@ impl StudiesWorkspace {
             {
                 export_figure(session, figure, target.clone());
             }
-            if ui.button("Save study file").on_hover_text("The study's rows as `wheelflat study` writes them").clicked()
+            if ui
+                .button("Save study file")
+                .on_hover_text("The study's rows as `wheelflat study` writes them")
+                .clicked()
                 && let Some(table) = self.table()
             {
                 let path = target.with_extension("csv");
-                session.jobs.spawn("save study", move || match table.write_sorted(&path) {
-                    Ok(()) => Outcome::Wrote(path),
-                    Err(e) => Outcome::Failed(e.to_string()),
-                });
+                session
+                    .jobs
+                    .spawn("save study", move || match table.write_sorted(&path) {
+                        Ok(()) => Outcome::Wrote(path),
+                        Err(e) => Outcome::Failed(e.to_string()),
+                    });
             }
         });
     }
@@ -241,7 +263,9 @@ impl Workspace for StudiesWorkspace {
 /// The hover label: the point and, over a heatmap cell, its value.
 fn hover_text(figure: &Figure, pos: &egui_plot::HoverPosition<'_>) -> String {
     let (name, p) = match pos {
-        egui_plot::HoverPosition::NearDataPoint { plot_name, position, .. } => (*plot_name, *position),
+        egui_plot::HoverPosition::NearDataPoint {
+            plot_name, position, ..
+        } => (*plot_name, *position),
         egui_plot::HoverPosition::Elsewhere { position } => ("", *position),
     };
     let (xl, yl) = (&figure.x_label, &figure.y_label);
@@ -249,7 +273,11 @@ fn hover_text(figure: &Figure, pos: &egui_plot::HoverPosition<'_>) -> String {
         if let crate::io::figure::SeriesKind::Heat { values, cell, .. } = &s.kind {
             let inside = |c: &[f64; 2]| (c[0] - p.x).abs() <= 0.5 * cell[0] && (c[1] - p.y).abs() <= 0.5 * cell[1];
             if let Some((c, v)) = s.points.iter().zip(values).find(|(c, _)| inside(c)) {
-                let value = if v.is_finite() { format!("{v:.4}") } else { "not yet computed".into() };
+                let value = if v.is_finite() {
+                    format!("{v:.4}")
+                } else {
+                    "not yet computed".into()
+                };
                 return format!("{xl} = {}\n{yl} = {}\n{value}", c[0], c[1]);
             }
         }

@@ -19,7 +19,12 @@ pub struct LimitsArgs {
     #[arg(long, value_name = "FILE")]
     pub preset: Option<PathBuf>,
     /// The limit on P1, kN.
-    #[arg(long = "p1-limit-kn", value_name = "X", conflicts_with = "p1_limit_static", required_unless_present = "p1_limit_static")]
+    #[arg(
+        long = "p1-limit-kn",
+        value_name = "X",
+        conflicts_with = "p1_limit_static",
+        required_unless_present = "p1_limit_static"
+    )]
     pub p1_limit_kn: Option<f64>,
     /// The limit on P1 as a multiple of the static wheel load.
     #[arg(long = "p1-limit-static", value_name = "K")]
@@ -91,8 +96,12 @@ impl From<LimitRow> for RowKn {
 
 /// The numbers of a list option, parsed as a study axis would be.
 fn numbers(variable: Variable, option: &str, text: &str) -> anyhow::Result<Vec<f64>> {
-    let axis = Axis::parse(&format!("{}={text}", variable.name()))
-        .map_err(|e| anyhow::anyhow!("{option} {text}: {}", e.to_string().split(": ").skip(1).collect::<Vec<_>>().join(": ")))?;
+    let axis = Axis::parse(&format!("{}={text}", variable.name())).map_err(|e| {
+        anyhow::anyhow!(
+            "{option} {text}: {}",
+            e.to_string().split(": ").skip(1).collect::<Vec<_>>().join(": ")
+        )
+    })?;
     Ok(axis.values.iter().filter_map(|v| v.number()).collect())
 }
 
@@ -108,7 +117,10 @@ pub fn run(args: &LimitsArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         (None, Some(k)) => k * static_load,
         (None, None) => anyhow::bail!("give --p1-limit-kn or --p1-limit-static"),
     };
-    anyhow::ensure!(limit.is_finite() && limit > 0.0, "the P1 limit must be a positive number");
+    anyhow::ensure!(
+        limit.is_finite() && limit > 0.0,
+        "the P1 limit must be a positive number"
+    );
     anyhow::ensure!(
         args.tolerance_kmh.is_finite() && args.tolerance_kmh > 0.0,
         "--tolerance-kmh {} must be positive",
@@ -176,7 +188,9 @@ fn text(r: &Report, speeds: &[f64], out: &mut dyn Write) -> std::io::Result<()> 
             (Some(l), Some(v)) => format!("{l}: {v:.0} km/h"),
             _ => "–".to_string(),
         };
-        let there = row.p1_at_table_speed_kn.map_or("–".to_string(), |p| format!("{p:.1} kN"));
+        let there = row
+            .p1_at_table_speed_kn
+            .map_or("–".to_string(), |p| format!("{p:.1} kN"));
         let margin = row
             .margin_at_table_speed
             .map_or("–".to_string(), |m| format!("{:+.0} %", 100.0 * m));

@@ -26,7 +26,10 @@ pub fn run(args: &MergeArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         args.files.len(),
         args.out.display(),
         if have < total {
-            format!(" ({} missing: rerun the study on this file to complete it)", total - have)
+            format!(
+                " ({} missing: rerun the study on this file to complete it)",
+                total - have
+            )
         } else {
             String::new()
         }

@@ -36,7 +36,9 @@ pub fn run(args: &PlotArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     let layout = match &args.curves_along {
         None => Layout::Auto,
         Some(name) => {
-            let along = axes.iter().position(|a| a.variable.name() == name || a.variable.column() == name);
+            let along = axes
+                .iter()
+                .position(|a| a.variable.name() == name || a.variable.column() == name);
             let along = along.ok_or_else(|| {
                 let names: Vec<&str> = axes.iter().map(|a| a.variable.name()).collect();
                 anyhow::anyhow!("--curves-along {name}: the study varies {}", names.join(" and "))
@@ -44,9 +46,8 @@ pub fn run(args: &PlotArgs, out: &mut dyn Write) -> anyhow::Result<()> {
             Layout::Curves { along }
         }
     };
-    let figure = study_figure(&table, &args.value, layout).map_err(|e| {
-        anyhow::anyhow!("--value: {e} (columns: {})", VALUE_COLUMNS.join(", "))
-    })?;
+    let figure = study_figure(&table, &args.value, layout)
+        .map_err(|e| anyhow::anyhow!("--value: {e} (columns: {})", VALUE_COLUMNS.join(", ")))?;
     figure.export(&args.out)?;
     writeln!(
         out,

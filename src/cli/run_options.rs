@@ -242,4 +242,3 @@ fn flat_choice(args: &RunArgs, params: &FlatParams) -> anyhow::Result<(FlatChoic
         FlatRecord::Baseline { model: name.clone() },
     ))
 }
-

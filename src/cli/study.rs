@@ -77,7 +77,10 @@ pub fn run(args: &StudyArgs, out: &mut dyn Write) -> anyhow::Result<()> {
             )
         })
     {
-        anyhow::bail!("--vary {} does not apply with --surface (the file is the flat)", axis.variable.name());
+        anyhow::bail!(
+            "--vary {} does not apply with --surface (the file is the flat)",
+            axis.variable.name()
+        );
     }
     let study = Study {
         base: StudyBase {
@@ -145,7 +148,10 @@ fn summarise(
     complete: bool,
 ) -> Summary {
     let cells: Vec<_> = table.rows.iter().map(Row::cells).collect();
-    let errors: Vec<&String> = cells.iter().filter_map(|c| c.get("error").filter(|e| !e.is_empty())).collect();
+    let errors: Vec<&String> = cells
+        .iter()
+        .filter_map(|c| c.get("error").filter(|e| !e.is_empty()))
+        .collect();
     Summary {
         out: args.out.clone(),
         points: table.definition.grid.len(),
@@ -154,7 +160,10 @@ fn summarise(
         computed: progress.computed(),
         reused,
         complete,
-        gamma_clipped: cells.iter().filter(|c| c.get("gamma_requested").is_some_and(|g| !g.is_empty())).count(),
+        gamma_clipped: cells
+            .iter()
+            .filter(|c| c.get("gamma_requested").is_some_and(|g| !g.is_empty()))
+            .count(),
         failed: errors.len(),
         first_error: errors.first().map(|e| e.to_string()),
         contact_loss_onset: builtin::onsets(&table.definition.grid, &contact_loss(table, &cells)),
@@ -176,13 +185,11 @@ fn contact_loss(
 }
 
 fn text(s: &Summary, out: &mut dyn Write) -> std::io::Result<()> {
-    let shard = s.shard.as_ref().map_or(String::new(), |sh| format!(" (shard {sh}: {} points)", s.in_shard));
-    writeln!(
-        out,
-        "study         {} points{shard} in {}",
-        s.points,
-        s.out.display()
-    )?;
+    let shard = s
+        .shard
+        .as_ref()
+        .map_or(String::new(), |sh| format!(" (shard {sh}: {} points)", s.in_shard));
+    writeln!(out, "study         {} points{shard} in {}", s.points, s.out.display())?;
     writeln!(
         out,
         "computed      {} now, {} already in the file, {:.1} s{}",
@@ -208,7 +215,11 @@ fn text(s: &Summary, out: &mut dyn Write) -> std::io::Result<()> {
                 "regimes       {}: contact loss from {v} km/h (subcritical below, transcritical above)",
                 onset.curve
             )?,
-            None => writeln!(out, "regimes       {}: no contact loss (subcritical throughout)", onset.curve)?,
+            None => writeln!(
+                out,
+                "regimes       {}: no contact loss (subcritical throughout)",
+                onset.curve
+            )?,
         }
     }
     Ok(())

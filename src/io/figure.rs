@@ -253,10 +253,14 @@ impl Figure {
                     .map_err(err)?,
                 SeriesKind::Heat { values, cell, range } => {
                     let [hx, hy] = [0.5 * cell[0], 0.5 * cell[1]];
-                    let cells = points.iter().zip(values).filter(|(_, v)| v.is_finite()).map(|(&(x, y), &v)| {
-                        let [r, g, b] = heat_color(v, *range);
-                        Rectangle::new([(x - hx, y - hy), (x + hx, y + hy)], RGBColor(r, g, b).filled())
-                    });
+                    let cells = points
+                        .iter()
+                        .zip(values)
+                        .filter(|(_, v)| v.is_finite())
+                        .map(|(&(x, y), &v)| {
+                            let [r, g, b] = heat_color(v, *range);
+                            Rectangle::new([(x - hx, y - hy), (x + hx, y + hy)], RGBColor(r, g, b).filled())
+                        });
                     chart.draw_series(cells).map_err(err)?
                 }
                 SeriesKind::Band { upper } => {
@@ -294,7 +298,11 @@ pub fn heat_color(value: f64, range: [f64; 2]) -> [u8; 3] {
         [253.0, 231.0, 37.0],
     ];
     let span = range[1] - range[0];
-    let t = if span > 0.0 { ((value - range[0]) / span).clamp(0.0, 1.0) } else { 0.5 };
+    let t = if span > 0.0 {
+        ((value - range[0]) / span).clamp(0.0, 1.0)
+    } else {
+        0.5
+    };
     let x = t * (STOPS.len() - 1) as f64;
     let i = (x.floor() as usize).min(STOPS.len() - 2);
     let f = x - i as f64;

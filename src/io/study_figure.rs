@@ -44,7 +44,10 @@ pub const VALUE_COLUMNS: [&str; 8] = [
 /// failed are left out (gaps in curves, blank cells).
 pub fn study_figure(table: &StudyTable, value: &str, layout: Layout) -> Result<Figure, String> {
     if !VALUE_COLUMNS.contains(&value) {
-        return Err(format!("cannot plot '{value}': use one of {}", VALUE_COLUMNS.join(", ")));
+        return Err(format!(
+            "cannot plot '{value}': use one of {}",
+            VALUE_COLUMNS.join(", ")
+        ));
     }
     debug_assert!(COLUMNS.contains(&value));
     let grid = &table.definition.grid;

@@ -62,7 +62,11 @@ pub enum StudyFileError {
     #[error("cannot write {}: {source}", .path.display())]
     Append { path: PathBuf, source: std::io::Error },
     #[error("{}, line {line}: {message}", .path.display())]
-    Format { path: PathBuf, line: usize, message: String },
+    Format {
+        path: PathBuf,
+        line: usize,
+        message: String,
+    },
     #[error(
         "{} holds a different study ({what} differs: {detail}); give another --out or remove the file",
         .path.display()
@@ -179,10 +183,18 @@ impl StudyTable {
         let mut lines: Vec<&str> = text.split('\n').collect();
         // The piece after the last newline is empty in a whole file and a cut-short row otherwise.
         lines.pop();
-        let first = lines.first().ok_or_else(|| format(1, "empty file, not a study file".into()))?;
-        let json = first
-            .strip_prefix(MARK)
-            .ok_or_else(|| format(1, format!("not a study file (the first line does not start with '{}')", MARK.trim())))?;
+        let first = lines
+            .first()
+            .ok_or_else(|| format(1, "empty file, not a study file".into()))?;
+        let json = first.strip_prefix(MARK).ok_or_else(|| {
+            format(
+                1,
+                format!(
+                    "not a study file (the first line does not start with '{}')",
+                    MARK.trim()
+                ),
+            )
+        })?;
         let definition: StudyDefinition =
             serde_json::from_str(json).map_err(|e| format(1, format!("the study definition: {e}")))?;
         if lines.get(1).copied() != Some(COLUMNS.join(",").as_str()) {
@@ -196,7 +208,12 @@ impl StudyTable {
                 .next()
                 .and_then(|i| i.parse::<usize>().ok())
                 .filter(|&i| i < total)
-                .ok_or_else(|| format(n + 1, format!("no point index 0 … {} at the start of the row", total - 1)))?;
+                .ok_or_else(|| {
+                    format(
+                        n + 1,
+                        format!("no point index 0 … {} at the start of the row", total - 1),
+                    )
+                })?;
             if line.splitn(COLUMNS.len(), ',').count() != COLUMNS.len() {
                 return Err(format(n + 1, format!("expected {} columns", COLUMNS.len())));
             }
@@ -294,24 +311,28 @@ fn difference(found: &StudyDefinition, wanted: &StudyDefinition) -> (String, Str
         serde_json::to_value(found).unwrap_or_default(),
         serde_json::to_value(wanted).unwrap_or_default(),
     );
-    let what = if found.grid != wanted.grid { "the grid" } else { "the base run" };
+    let what = if found.grid != wanted.grid {
+        "the grid"
+    } else {
+        "the base run"
+    };
     let detail = first_difference(&a, &b, String::new())
         .map(|(path, x, y)| format!("{path} is {x} in the file, {y} here"))
         .unwrap_or_default();
     (what.to_string(), detail)
 }
 
-fn first_difference(
-    a: &serde_json::Value,
-    b: &serde_json::Value,
-    path: String,
-) -> Option<(String, String, String)> {
+fn first_difference(a: &serde_json::Value, b: &serde_json::Value, path: String) -> Option<(String, String, String)> {
     use serde_json::Value;
     match (a, b) {
         (Value::Object(x), Value::Object(y)) => {
             let keys: std::collections::BTreeSet<&String> = x.keys().chain(y.keys()).collect();
             keys.into_iter().find_map(|k| {
-                let next = if path.is_empty() { k.clone() } else { format!("{path}.{k}") };
+                let next = if path.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{path}.{k}")
+                };
                 first_difference(x.get(k).unwrap_or(&Value::Null), y.get(k).unwrap_or(&Value::Null), next)
             })
         }
@@ -331,8 +352,11 @@ fn first_difference(
 pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<StudyTable, StudyFileError> {
     let (first, rest) = inputs.split_first().ok_or(StudyFileError::NothingToMerge)?;
     let mut table = StudyTable::read(first)?;
-    let mut seen: BTreeMap<usize, (String, PathBuf)> =
-        table.rows.iter().map(|r| (r.index, (r.line.clone(), first.clone()))).collect();
+    let mut seen: BTreeMap<usize, (String, PathBuf)> = table
+        .rows
+        .iter()
+        .map(|r| (r.index, (r.line.clone(), first.clone())))
+        .collect();
     for path in rest {
         let other = StudyTable::read(path)?;
         if other.definition != table.definition {
@@ -349,11 +373,7 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<StudyTable, StudyFileErro
                     return Err(StudyFileError::Format {
                         path: path.clone(),
                         line: 0,
-                        message: format!(
-                            "point {} differs from its row in {}",
-                            row.index,
-                            from.display()
-                        ),
+                        message: format!("point {} differs from its row in {}", row.index, from.display()),
                     });
                 }
                 continue;

@@ -81,9 +81,23 @@ mod tests {
 
     #[test]
     fn builtins_parse_to_the_paper_grids() {
-        let map = Grid::new(axes("speed-gamma").unwrap().iter().map(|s| Axis::parse(s).unwrap()).collect()).unwrap();
+        let map = Grid::new(
+            axes("speed-gamma")
+                .unwrap()
+                .iter()
+                .map(|s| Axis::parse(s).unwrap())
+                .collect(),
+        )
+        .unwrap();
         assert_eq!(map.len(), 41 * 21);
-        let fig11 = Grid::new(axes("p1-speed").unwrap().iter().map(|s| Axis::parse(s).unwrap()).collect()).unwrap();
+        let fig11 = Grid::new(
+            axes("p1-speed")
+                .unwrap()
+                .iter()
+                .map(|s| Axis::parse(s).unwrap())
+                .collect(),
+        )
+        .unwrap();
         assert_eq!(fig11.len(), 4 * 40);
         assert!(axes("fig13").unwrap_err().contains("p1-speed or speed-gamma"));
     }
@@ -96,9 +110,28 @@ mod tests {
         ])
         .unwrap();
         // index = i_speed·2 + i_beta; β = 1 loses contact from 100 km/h, β = 2 never.
-        let loss = [(0, Some(0.0)), (2, Some(0.3)), (4, Some(0.5)), (1, Some(0.0)), (3, None), (5, Some(0.0))];
+        let loss = [
+            (0, Some(0.0)),
+            (2, Some(0.3)),
+            (4, Some(0.5)),
+            (1, Some(0.0)),
+            (3, None),
+            (5, Some(0.0)),
+        ];
         let o = onsets(&grid, &loss);
-        assert_eq!(o[0], Onset { curve: "beta=1".into(), speed_kmh: Some(100.0) });
-        assert_eq!(o[1], Onset { curve: "beta=2".into(), speed_kmh: None });
+        assert_eq!(
+            o[0],
+            Onset {
+                curve: "beta=1".into(),
+                speed_kmh: Some(100.0)
+            }
+        );
+        assert_eq!(
+            o[1],
+            Onset {
+                curve: "beta=2".into(),
+                speed_kmh: None
+            }
+        );
     }
 }

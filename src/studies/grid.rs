@@ -297,7 +297,11 @@ impl Shard {
         let (i, n) = text
             .split_once('/')
             .ok_or_else(|| format!("'{text}' is not I/N (e.g. 3/8)"))?;
-        let parse = |s: &str| s.trim().parse::<usize>().map_err(|_| format!("'{text}' is not I/N (e.g. 3/8)"));
+        let parse = |s: &str| {
+            s.trim()
+                .parse::<usize>()
+                .map_err(|_| format!("'{text}' is not I/N (e.g. 3/8)"))
+        };
         let (number, count) = (parse(i)?, parse(n)?);
         if count == 0 || number == 0 || number > count {
             return Err(format!("shard {text}: I must be 1 … N and N at least 1"));
@@ -376,7 +380,10 @@ mod tests {
         assert!(Grid::new(vec![]).is_err());
         let twice = Grid::new(vec![Axis::parse("beta=1,2").unwrap(), Axis::parse("beta=3").unwrap()]);
         assert!(twice.unwrap_err().to_string().contains("twice"));
-        let both = Grid::new(vec![Axis::parse("gamma=0.5").unwrap(), Axis::parse("gamma-frac=0").unwrap()]);
+        let both = Grid::new(vec![
+            Axis::parse("gamma=0.5").unwrap(),
+            Axis::parse("gamma-frac=0").unwrap(),
+        ]);
         assert!(both.is_err());
     }
 }

@@ -85,10 +85,15 @@ pub struct LimitRow {
 pub fn speed_limits(request: &LimitsRequest, control: &Control) -> Result<Vec<LimitRow>, StudyError> {
     let r = request;
     if r.speeds_kmh.len() < 2 || r.speeds_kmh.windows(2).any(|w| w[1] <= w[0]) {
-        return Err(StudyError::Limits("the speed scan needs at least two increasing speeds".into()));
+        return Err(StudyError::Limits(
+            "the speed scan needs at least two increasing speeds".into(),
+        ));
     }
     if !(r.limit.is_finite() && r.limit > 0.0) {
-        return Err(StudyError::Limits(format!("the P1 limit {} N must be positive", r.limit)));
+        return Err(StudyError::Limits(format!(
+            "the P1 limit {} N must be positive",
+            r.limit
+        )));
     }
     let flats: Vec<(String, f64)> = r
         .stages
@@ -185,7 +190,10 @@ fn row(
     if points.is_empty() {
         return row;
     }
-    let (vmax, pmax) = points.iter().copied().fold((f64::NAN, f64::MIN), |a, b| if b.1 > a.1 { b } else { a });
+    let (vmax, pmax) = points
+        .iter()
+        .copied()
+        .fold((f64::NAN, f64::MIN), |a, b| if b.1 > a.1 { b } else { a });
     row.p1_max = pmax;
     row.p1_max_speed_kmh = vmax;
     row.turning_speeds_kmh = points
@@ -221,7 +229,12 @@ fn row(
     row.speed_limit_kmh = if above(points[0].1) {
         None
     } else {
-        Some(row.crossings.iter().find(|c| c.upward).map_or(points[points.len() - 1].0, |c| c.speed_kmh))
+        Some(
+            row.crossings
+                .iter()
+                .find(|c| c.upward)
+                .map_or(points[points.len() - 1].0, |c| c.speed_kmh),
+        )
     };
     row.below_over_scan = !points.iter().any(|&(_, p)| above(p));
     if let Some(v) = table_speed_kmh {
@@ -277,7 +290,10 @@ mod tests {
         assert_eq!(row.table_speed_kmh, Some(120.0));
         let p = shape(120.0);
         assert!((row.p1_at_table_speed.unwrap() - p).abs() < 3.0);
-        assert!(row.margin_at_table_speed.unwrap() < 0.0, "P1 is above the limit at 120 km/h");
+        assert!(
+            row.margin_at_table_speed.unwrap() < 0.0,
+            "P1 is above the limit at 120 km/h"
+        );
     }
 
     fn test_base() -> StudyBase {

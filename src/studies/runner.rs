@@ -3,9 +3,9 @@
 //! cancel. Each point is an independent run, so the results do not depend on the thread count or the
 //! order in which points finish.
 
+use super::StudyError;
 use super::grid::{Grid, Value, Variable};
 use super::point::{PointInputs, StudyBase};
-use super::StudyError;
 use crate::dynamics::{Control, DynamicsError, RunSummary, simulate};
 use rayon::prelude::*;
 use std::sync::Mutex;
@@ -118,7 +118,11 @@ impl Progress {
     }
 
     pub fn elapsed(&self) -> f64 {
-        self.started.lock().unwrap_or_else(|e| e.into_inner()).elapsed().as_secs_f64()
+        self.started
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .elapsed()
+            .as_secs_f64()
     }
 
     /// Points per second of this run.
