@@ -204,7 +204,7 @@ impl StudiesWorkspace {
             egui::ComboBox::from_id_salt("study value")
                 .selected_text(self.value)
                 .show_ui(ui, |ui| {
-                    for v in VALUE_COLUMNS {
+                    for &v in VALUE_COLUMNS {
                         ui.selectable_value(&mut self.value, v, v);
                     }
                 })

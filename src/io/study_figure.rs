@@ -28,17 +28,8 @@ pub enum Layout {
     Curves { along: usize },
 }
 
-/// Columns a figure can show: the numeric outputs of a study file.
-pub const VALUE_COLUMNS: [&str; 8] = [
-    "p1_kn",
-    "p1_time_ms",
-    "min_force_kn",
-    "contact_loss_ms",
-    "static_load_kn",
-    "p2_kn",
-    "p2_jenkins_kn",
-    "dip_angle_mrad",
-];
+/// Columns a figure can show: the numeric outputs of a study file, `p1_kn` … `dip_angle_mrad`.
+pub const VALUE_COLUMNS: &[&str] = COLUMNS.split_at(10).1.split_at(8).0;
 
 /// The figure of `value` (one of [`VALUE_COLUMNS`]) over the study's grid. Points not yet computed or
 /// failed are left out (gaps in curves, blank cells).
@@ -49,7 +40,6 @@ pub fn study_figure(table: &StudyTable, value: &str, layout: Layout) -> Result<F
             VALUE_COLUMNS.join(", ")
         ));
     }
-    debug_assert!(COLUMNS.contains(&value));
     let grid = &table.definition.grid;
     let mut values = vec![f64::NAN; grid.len()];
     for row in &table.rows {
