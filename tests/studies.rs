@@ -122,3 +122,32 @@ fn a_cancelled_study_leaves_a_valid_partial_file_that_a_rerun_completes() {
     let table = StudyTable::read(&path).unwrap();
     assert_eq!(table.indices().len(), study.grid.len());
 }
+
+/// The paper's Fig. 11 finding, on the small set-up at d = 0.6 mm: the new flat's P1 peaks at a lower
+/// speed than the edge-worn flat's, and higher.
+#[test]
+fn the_new_flat_peaks_at_a_lower_speed_than_the_worn_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let (mut study, _) = small_study(dir.path());
+    study.grid = Grid::new(vec![
+        Axis::parse("speed-kmh=40:400:30").unwrap(),
+        Axis::parse("model=new,edge-worn").unwrap(),
+    ])
+    .unwrap();
+    let all: Vec<usize> = (0..study.grid.len()).collect();
+    let mut p1 = vec![f64::NAN; all.len()];
+    run_points(&study, &all, None, &Control::default(), &Progress::default(), |r| {
+        p1[r.index] = r.outcome.as_ref().map(|s| s.p1).unwrap_or(f64::NAN);
+        Ok(())
+    })
+    .unwrap();
+    let speeds: Vec<f64> = study.grid.axes[0].values.iter().map(|v| v.number().unwrap()).collect();
+    let peak = |model: usize| {
+        (0..speeds.len())
+            .map(|i| (speeds[i], p1[2 * i + model]))
+            .fold((0.0, f64::MIN), |a, b| if b.1 > a.1 { b } else { a })
+    };
+    let (new, worn) = (peak(0), peak(1));
+    assert!(new.0 < worn.0, "new flat peaks at {} km/h, worn at {} km/h", new.0, worn.0);
+    assert!(new.1 > worn.1, "new flat P1 {} N, worn {} N", new.1, worn.1);
+}

@@ -107,6 +107,8 @@ impl StudyBase {
         let mut params = self.params;
         let mut sim = self.sim.clone();
         let mut speed = self.speed;
+        // The axis's km/h as given, not a round trip through m/s.
+        let mut speed_kmh = mps_to_kmh(self.speed);
         let mut flat = self.flat.clone();
         let mut model = match &self.flat {
             FlatChoice::Model => "flat".to_string(),
@@ -121,7 +123,10 @@ impl StudyBase {
         for &(variable, value) in assignments {
             let x = value.number();
             match (variable, x) {
-                (Variable::SpeedKmh, Some(v)) => speed = kmh_to_mps(v),
+                (Variable::SpeedKmh, Some(v)) => {
+                    speed = kmh_to_mps(v);
+                    speed_kmh = v;
+                }
                 (Variable::DepthMm, Some(d)) => params.depth = mm_to_m(d),
                 (Variable::Alpha, Some(a)) => params.alpha = a,
                 (Variable::Beta, Some(b)) => params.beta = b,
@@ -161,10 +166,10 @@ impl StudyBase {
             }
         }
         if let Err(e) = validate::speed(speed) {
-            problems.push(format!("speed {} km/h: {e}", mps_to_kmh(speed)));
+            problems.push(format!("speed {speed_kmh} km/h: {e}"));
         }
         let inputs = PointInputs {
-            speed_kmh: mps_to_kmh(speed),
+            speed_kmh,
             params,
             gamma_requested,
             model,
