@@ -40,8 +40,7 @@ fn choose(h: &mut Harness<'static, WheelflatApp>, label: &str, option: &str) {
 }
 
 fn set_number(h: &mut Harness<'static, WheelflatApp>, label: &str, value: f64) {
-    h.get_by_role_and_label(Role::SpinButton, label)
-        .set_value_accesskit(value);
+    h.get_by_role_and_label(Role::SpinButton, label).set_value_accesskit(value);
     settle(h);
 }
 
@@ -105,10 +104,7 @@ fn a_fast_run_fills_the_results_table() {
     let mut h = dynamics_tab();
     fast_run(&mut h);
     assert!(h.query_by_label("run done").is_some());
-    assert!(
-        h.query_by_label_contains("single wheelset on slab track, 100 km/h")
-            .is_some()
-    );
+    assert!(h.query_by_label_contains("single wheelset on slab track, 100 km/h").is_some());
     // The static load shown is the single wheelset's share of the vehicle weight.
     let static_kn = number(&cell(&h, "static load"));
     let expected = VehicleParams::default().static_wheel_load() * 1e-3;
@@ -151,10 +147,7 @@ fn the_scrubber_moves_the_cursor() {
     let cursor = |h: &Harness<'static, WheelflatApp>| text_of(&h.get_by_label_contains("cursor at t = "));
     assert!(cursor(&h).starts_with("cursor at t = 0.000 ms"), "{}", cursor(&h));
     let scrubber = h.get_by_role_and_label(Role::Slider, "animation time");
-    let end: f64 = scrubber
-        .accesskit_node()
-        .max_numeric_value()
-        .expect("the scrubber's range");
+    let end: f64 = scrubber.accesskit_node().max_numeric_value().expect("the scrubber's range");
     assert!(end > 1.0, "run of {end} ms");
     let target = (0.6 * end * 1000.0).round() / 1000.0;
     scrubber.set_value_accesskit(target);

@@ -184,10 +184,7 @@ impl DynamicsWorkspace {
                 self.start(ui.ctx(), session);
             }
             let running = self.run.busy();
-            if ui
-                .add_enabled(running && !self.run.cancelling(), egui::Button::new("Cancel"))
-                .clicked()
-            {
+            if ui.add_enabled(running && !self.run.cancelling(), egui::Button::new("Cancel")).clicked() {
                 self.run.cancel();
             }
             match (&self.status, self.run.progress()) {
@@ -236,11 +233,7 @@ impl DynamicsWorkspace {
                     format!("{:.3} ms", s_to_ms(s.contact_loss)),
                     "Total time the flat wheel is off the rail",
                 );
-                row(
-                    "static load",
-                    kn(s.static_load),
-                    "Static load of the flat wheel, from the equilibrium",
-                );
+                row("static load", kn(s.static_load), "Static load of the flat wheel, from the equilibrium");
                 row("P2", kn(s.p2), "Peak of the low-passed force");
                 row(
                     "P2, Jenkins",

@@ -95,13 +95,7 @@ impl Animation {
         let flat = run.flat_wheel();
         let wheelset = run.sim.run.flat_wheelset;
         let radius = run.sim.vehicle.wheel_radius;
-        let z_wheel = |j: usize| {
-            h.wheelset_displacement
-                .get(wheelset)
-                .and_then(|z| z.get(j))
-                .copied()
-                .unwrap_or(0.0)
-        };
+        let z_wheel = |j: usize| h.wheelset_displacement.get(wheelset).and_then(|z| z.get(j)).copied().unwrap_or(0.0);
 
         // True scale along the rail; depths and displacements exaggerated by `ex`.
         let gauge_w = 70.0;
@@ -138,10 +132,7 @@ impl Animation {
         for k in first..first + (f64::from(2.0 * scene.width()) / ppm / 0.1) as i64 {
             let x = screen_x(k as f64 * 0.1);
             if scene.x_range().contains(x) {
-                painter.line_segment(
-                    [pos2(x, rail_y + 4.0), pos2(x, rail_y + 10.0)],
-                    Stroke::new(1.0, rail_color),
-                );
+                painter.line_segment([pos2(x, rail_y + 4.0), pos2(x, rail_y + 10.0)], Stroke::new(1.0, rail_color));
             }
         }
 
@@ -183,11 +174,7 @@ impl Animation {
         for k in 0..3 {
             let psi = -rotation + 2.0 * PI * f64::from(k) / 3.0;
             let tip = centre + vec2(psi.sin() as f32, psi.cos() as f32) * (0.85 * r_px);
-            let color = if k == 0 {
-                Color32::from_rgb(214, 39, 40)
-            } else {
-                wheel_color
-            };
+            let color = if k == 0 { Color32::from_rgb(214, 39, 40) } else { wheel_color };
             painter.line_segment([centre, tip], Stroke::new(1.5, color));
         }
         painter.circle_filled(centre, 3.0, wheel_color);
@@ -215,32 +202,30 @@ impl Animation {
         let gauge = Rect::from_min_max(pos2(scene.right(), rect.top()), rect.max);
         gauge_ui(&painter, gauge, run, force, visuals.text_color());
     }
+
 }
 
 /// A vertical bar of the flat wheel's force, with the static load marked.
 fn gauge_ui(painter: &egui::Painter, rect: Rect, run: &Finished, force: f64, color: Color32) {
-    let s = &run.output.summary;
-    let full = 1.1 * s.p1.max(s.static_load).max(1.0);
-    let bar = Rect::from_min_max(
-        pos2(rect.center().x - 10.0, rect.top() + 24.0),
-        pos2(rect.center().x + 10.0, rect.bottom() - 10.0),
-    );
-    painter.rect_stroke(bar, 2.0, Stroke::new(1.0, color), egui::StrokeKind::Outside);
-    let level = |f: f64| bar.bottom() - bar.height() * (f / full).clamp(0.0, 1.0) as f32;
-    let fill = Rect::from_min_max(pos2(bar.left(), level(force)), bar.right_bottom());
-    painter.rect_filled(fill, 2.0, Color32::from_rgb(31, 119, 180));
-    let y = level(s.static_load);
-    painter.line_segment(
-        [pos2(bar.left() - 6.0, y), pos2(bar.right() + 6.0, y)],
-        Stroke::new(2.0, color),
-    );
-    painter.text(
-        pos2(rect.center().x, rect.top() + 4.0),
-        Align2::CENTER_TOP,
-        format!("{:.0} kN", n_to_kn(force)),
-        FontId::proportional(13.0),
-        color,
-    );
+        let s = &run.output.summary;
+        let full = 1.1 * s.p1.max(s.static_load).max(1.0);
+        let bar = Rect::from_min_max(
+            pos2(rect.center().x - 10.0, rect.top() + 24.0),
+            pos2(rect.center().x + 10.0, rect.bottom() - 10.0),
+        );
+        painter.rect_stroke(bar, 2.0, Stroke::new(1.0, color), egui::StrokeKind::Outside);
+        let level = |f: f64| bar.bottom() - bar.height() * (f / full).clamp(0.0, 1.0) as f32;
+        let fill = Rect::from_min_max(pos2(bar.left(), level(force)), bar.right_bottom());
+        painter.rect_filled(fill, 2.0, Color32::from_rgb(31, 119, 180));
+        let y = level(s.static_load);
+        painter.line_segment([pos2(bar.left() - 6.0, y), pos2(bar.right() + 6.0, y)], Stroke::new(2.0, color));
+        painter.text(
+            pos2(rect.center().x, rect.top() + 4.0),
+            Align2::CENTER_TOP,
+            format!("{:.0} kN", n_to_kn(force)),
+            FontId::proportional(13.0),
+            color,
+        );
 }
 
 #[cfg(test)]

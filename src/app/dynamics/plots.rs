@@ -2,8 +2,8 @@
 //! the contact loss, rail and wheelset displacement, and the track's receptance.
 
 use super::Finished;
-use crate::app::plotting::{self, PALETTE};
 use crate::dynamics::{Receptance, ReceptancePoint};
+use crate::app::plotting::{self, PALETTE};
 use crate::io::figure::{Figure, Series, SeriesKind};
 use crate::units::{m_to_mm, n_to_kn, s_to_ms};
 use egui::Color32;
@@ -87,12 +87,7 @@ pub fn force_figure(run: &Finished) -> Figure {
             points.extend([[t0, 0.0], [t0, 0.0], [t1, 0.0], [t1, 0.0]]);
             upper.extend([0.0, top, top, 0.0]);
         }
-        out.push(series(
-            "contact loss".into(),
-            points,
-            PALETTE[3],
-            SeriesKind::Band { upper },
-        ));
+        out.push(series("contact loss".into(), points, PALETTE[3], SeriesKind::Band { upper }));
     }
     out.push(series(
         format!("P1 = {:.1} kN", n_to_kn(s.p1)),
@@ -181,11 +176,7 @@ pub fn receptance_figure(r: &Receptance, track: &str) -> Figure {
                 .total_cmp(&(b.frequency_hz - res.frequency_hz).abs())
         });
         if let Some(p) = nearest {
-            let m = if at_support {
-                p.support_magnitude
-            } else {
-                p.midspan_magnitude
-            };
+            let m = if at_support { p.support_magnitude } else { p.midspan_magnitude };
             if m > 0.0 {
                 out.push(series(
                     res.name.clone(),

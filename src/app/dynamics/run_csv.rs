@@ -1,7 +1,7 @@
 //! A run's time histories as one wide CSV table (SI units, each column named with its unit).
 
-use super::plots::wheel_name;
 use crate::dynamics::Histories;
+use super::plots::wheel_name;
 
 /// Header and one row per recorded sample.
 pub fn histories_csv(h: &Histories) -> String {

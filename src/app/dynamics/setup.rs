@@ -137,9 +137,7 @@ impl Setup {
     pub fn flat_input(&self, surface: &FlatSurface) -> FlatInput {
         let source = match self.flat {
             FlatChoice::Current => FlatSource::Geometry(Arc::new(*surface)),
-            FlatChoice::Model(name) => {
-                Baseline::comparable(name, surface).map_or(FlatSource::None, FlatSource::Baseline)
-            }
+            FlatChoice::Model(name) => Baseline::comparable(name, surface).map_or(FlatSource::None, FlatSource::Baseline),
             FlatChoice::None => FlatSource::None,
         };
         FlatInput {
@@ -162,134 +160,118 @@ impl Setup {
 
     /// The settings grid; `half_width` of the current flat bounds the lateral section (m).
     pub fn ui(&mut self, ui: &mut egui::Ui, half_width: f64) {
-        egui::Grid::new("dynamics setup")
-            .num_columns(2)
-            .striped(true)
-            .show(ui, |ui| {
-                let label = ui.label("Vehicle");
-                egui::ComboBox::from_id_salt("dynamics vehicle")
-                    .selected_text(vehicle_name(self.vehicle))
-                    .show_ui(ui, |ui| {
-                        for kind in [
-                            VehicleKind::Full,
-                            VehicleKind::SingleWheelset,
-                            VehicleKind::UnsprungWheelset,
-                        ] {
-                            ui.selectable_value(&mut self.vehicle, kind, vehicle_name(kind));
-                        }
-                    })
-                    .response
-                    .labelled_by(label.id)
-                    .on_hover_text(
-                        "Full: car body, two bogies, four wheelsets. Single: one wheelset under half a bogie frame. \
-                     Unsprung: the wheelset alone with the static axle load.",
-                    );
-                ui.end_row();
-
-                let label = ui.label("Track");
-                egui::ComboBox::from_id_salt("dynamics track")
-                    .selected_text(self.track.name())
-                    .show_ui(ui, |ui| {
-                        for t in [TrackChoice::Slab, TrackChoice::Ballasted] {
-                            ui.selectable_value(&mut self.track, t, t.name());
-                        }
-                    })
-                    .response
-                    .labelled_by(label.id)
-                    .on_hover_text("Slab: the paper's Table A2. Ballasted: Zhai's standard parameter set.");
-                ui.end_row();
-
-                let label = ui.label("Speed");
-                ui.add(DragValue::new(&mut self.speed_kmh).range(1.0..=500.0).suffix(" km/h"))
-                    .labelled_by(label.id);
-                ui.end_row();
-
-                let label = ui.label("Flat");
-                let mut choices = vec![FlatChoice::Current];
-                choices.extend(MODEL_NAMES.iter().map(|&n| FlatChoice::Model(n)));
-                choices.push(FlatChoice::None);
-                egui::ComboBox::from_id_salt("dynamics flat")
-                    .selected_text(self.flat.name())
-                    .show_ui(ui, |ui| {
-                        for c in choices {
-                            ui.selectable_value(&mut self.flat, c, c.name());
-                        }
-                    })
-                    .response
-                    .labelled_by(label.id)
-                    .on_hover_text("The flat model at the sliders, or a Table 1 model of the same depth.");
-                ui.end_row();
-
-                let label = ui.label("Input");
-                ui.horizontal(|ui| {
-                    ui.radio_value(&mut self.mode, InputMode::RadiusDeviation, "radius deviation")
-                        .on_hover_text("The radius deviation of the section under the contact, as the paper does.");
-                    ui.radio_value(&mut self.mode, InputMode::Trajectory, "wheel-centre trajectory")
-                        .on_hover_text("The lowest point of the rotated profile on a flat rail: sharp edges pivot.");
-                })
-                .response
-                .labelled_by(label.id);
-                ui.end_row();
-
-                let label = ui.label("Lateral section");
-                ui.add(
-                    DragValue::new(&mut self.lateral_mm)
-                        .range(0.0..=m_to_mm(half_width).max(0.0))
-                        .speed(0.1)
-                        .suffix(" mm"),
-                )
-                .labelled_by(label.id)
-                .on_hover_text("Lateral position of the section under the contact (0: the centre section).");
-                ui.end_row();
-
-                let label = ui.label("Impact at");
-                ui.horizontal(|ui| {
-                    ui.radio_value(&mut self.impact, ImpactChoice::Support, "support");
-                    ui.radio_value(&mut self.impact, ImpactChoice::Midspan, "mid-span");
-                    ui.radio_value(&mut self.impact, ImpactChoice::Fraction, "fraction of span");
-                    if self.impact == ImpactChoice::Fraction {
-                        let label = ui.label("Impact fraction");
-                        ui.add(DragValue::new(&mut self.impact_fraction).range(0.0..=1.0).speed(0.01))
-                            .labelled_by(label.id);
+        egui::Grid::new("dynamics setup").num_columns(2).striped(true).show(ui, |ui| {
+            let label = ui.label("Vehicle");
+            egui::ComboBox::from_id_salt("dynamics vehicle")
+                .selected_text(vehicle_name(self.vehicle))
+                .show_ui(ui, |ui| {
+                    for kind in [VehicleKind::Full, VehicleKind::SingleWheelset, VehicleKind::UnsprungWheelset] {
+                        ui.selectable_value(&mut self.vehicle, kind, vehicle_name(kind));
                     }
                 })
                 .response
                 .labelled_by(label.id)
-                .on_hover_text("Where the flat's trailing end lands, relative to the rail supports.");
-                ui.end_row();
+                .on_hover_text(
+                    "Full: car body, two bogies, four wheelsets. Single: one wheelset under half a bogie frame. \
+                     Unsprung: the wheelset alone with the static axle load.",
+                );
+            ui.end_row();
 
-                let label = ui.label("Time step");
-                ui.add(
-                    DragValue::new(&mut self.dt_us)
-                        .range(0.1..=200.0)
-                        .speed(0.1)
-                        .suffix(" µs"),
-                )
+            let label = ui.label("Track");
+            egui::ComboBox::from_id_salt("dynamics track")
+                .selected_text(self.track.name())
+                .show_ui(ui, |ui| {
+                    for t in [TrackChoice::Slab, TrackChoice::Ballasted] {
+                        ui.selectable_value(&mut self.track, t, t.name());
+                    }
+                })
+                .response
+                .labelled_by(label.id)
+                .on_hover_text("Slab: the paper's Table A2. Ballasted: Zhai's standard parameter set.");
+            ui.end_row();
+
+            let label = ui.label("Speed");
+            ui.add(DragValue::new(&mut self.speed_kmh).range(1.0..=500.0).suffix(" km/h"))
+                .labelled_by(label.id);
+            ui.end_row();
+
+            let label = ui.label("Flat");
+            let mut choices = vec![FlatChoice::Current];
+            choices.extend(MODEL_NAMES.iter().map(|&n| FlatChoice::Model(n)));
+            choices.push(FlatChoice::None);
+            egui::ComboBox::from_id_salt("dynamics flat")
+                .selected_text(self.flat.name())
+                .show_ui(ui, |ui| {
+                    for c in choices {
+                        ui.selectable_value(&mut self.flat, c, c.name());
+                    }
+                })
+                .response
+                .labelled_by(label.id)
+                .on_hover_text("The flat model at the sliders, or a Table 1 model of the same depth.");
+            ui.end_row();
+
+            let label = ui.label("Input");
+            ui.horizontal(|ui| {
+                ui.radio_value(&mut self.mode, InputMode::RadiusDeviation, "radius deviation")
+                    .on_hover_text("The radius deviation of the section under the contact, as the paper does.");
+                ui.radio_value(&mut self.mode, InputMode::Trajectory, "wheel-centre trajectory")
+                    .on_hover_text("The lowest point of the rotated profile on a flat rail: sharp edges pivot.");
+            })
+            .response
+            .labelled_by(label.id);
+            ui.end_row();
+
+            let label = ui.label("Lateral section");
+            ui.add(
+                DragValue::new(&mut self.lateral_mm)
+                    .range(0.0..=m_to_mm(half_width).max(0.0))
+                    .speed(0.1)
+                    .suffix(" mm"),
+            )
+            .labelled_by(label.id)
+            .on_hover_text("Lateral position of the section under the contact (0: the centre section).");
+            ui.end_row();
+
+            let label = ui.label("Impact at");
+            ui.horizontal(|ui| {
+                ui.radio_value(&mut self.impact, ImpactChoice::Support, "support");
+                ui.radio_value(&mut self.impact, ImpactChoice::Midspan, "mid-span");
+                ui.radio_value(&mut self.impact, ImpactChoice::Fraction, "fraction of span");
+                if self.impact == ImpactChoice::Fraction {
+                    let label = ui.label("Impact fraction");
+                    ui.add(DragValue::new(&mut self.impact_fraction).range(0.0..=1.0).speed(0.01))
+                        .labelled_by(label.id);
+                }
+            })
+            .response
+            .labelled_by(label.id)
+            .on_hover_text("Where the flat's trailing end lands, relative to the rail supports.");
+            ui.end_row();
+
+            let label = ui.label("Time step");
+            ui.add(DragValue::new(&mut self.dt_us).range(0.1..=200.0).speed(0.1).suffix(" µs"))
                 .labelled_by(label.id)
                 .on_hover_text("Refused above the model's stability limit, which the results report.");
-                ui.end_row();
+            ui.end_row();
 
-                let label = ui.label("Rail length");
-                ui.add(DragValue::new(&mut self.track_length).range(2.0..=400.0).suffix(" m"))
-                    .labelled_by(label.id)
-                    .on_hover_text("Length of the modelled rails; the vehicle runs in the middle.");
-                ui.end_row();
+            let label = ui.label("Rail length");
+            ui.add(DragValue::new(&mut self.track_length).range(2.0..=400.0).suffix(" m"))
+                .labelled_by(label.id)
+                .on_hover_text("Length of the modelled rails; the vehicle runs in the middle.");
+            ui.end_row();
 
-                let label = ui.label("Rail modes");
-                ui.add(DragValue::new(&mut self.modes).range(4..=2000))
-                    .labelled_by(label.id)
-                    .on_hover_text("Bending modes per rail.");
-                ui.end_row();
+            let label = ui.label("Rail modes");
+            ui.add(DragValue::new(&mut self.modes).range(4..=2000))
+                .labelled_by(label.id)
+                .on_hover_text("Bending modes per rail.");
+            ui.end_row();
 
-                let label = ui.label("After impact");
-                ui.add(
-                    DragValue::new(&mut self.after_impact_ms)
-                        .range(1.0..=1000.0)
-                        .suffix(" ms"),
-                )
+            let label = ui.label("After impact");
+            ui.add(DragValue::new(&mut self.after_impact_ms).range(1.0..=1000.0).suffix(" ms"))
                 .labelled_by(label.id)
                 .on_hover_text("Simulated time after the flat has passed the contact (the decay of the impact).");
-                ui.end_row();
-            });
+            ui.end_row();
+        });
     }
 }
