@@ -10,11 +10,13 @@ use std::sync::mpsc::{Receiver, Sender, channel};
 
 /// What a finished job reports.
 #[derive(Debug)]
+// A preset is large, but outcomes are few (one per finished job) and moved once: boxing buys nothing.
+#[allow(clippy::large_enum_variant)]
 pub enum Outcome {
     /// A file was written.
     Wrote(PathBuf),
     /// A preset was read and validated.
-    PresetLoaded(crate::io::preset::Preset, PathBuf),
+    PresetLoaded(Box<crate::io::preset::Preset>, PathBuf),
     /// A file dialog returned a path for `purpose`.
     Picked { purpose: PathPurpose, path: PathBuf },
     /// The user closed a dialog without choosing.

@@ -1,34 +1,22 @@
 //! What a run is set up from: vehicle, track, speed, flat source, input mode, impact position and the
-//! solver's step, and how they become the engine's [`Simulation`] and [`FlatInput`].
+//! solver's step, on top of the session's dynamics (from the last preset loaded), and how they become
+//! the engine's [`Simulation`] and [`FlatInput`] and the run's record.
 
 use crate::dynamics::{FlatInput, FlatSource, ImpactPosition, InputMode, Simulation, TrackParams, VehicleKind};
-use crate::geometry::FlatSurface;
 use crate::geometry::baselines::{Baseline, MODEL_NAMES};
+use crate::geometry::{FlatParams, FlatSurface};
+use crate::io::preset::Preset;
+use crate::io::run_record::{FlatRecord, RunInputs};
 use crate::units::{m_to_mm, mm_to_m, ms_to_s, s_to_ms, s_to_us, us_to_s};
 use egui::DragValue;
 use std::sync::Arc;
 
-/// The track built-ins.
+/// The preset's track or a built-in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum TrackChoice {
+    Preset,
     Slab,
     Ballasted,
-}
-
-impl TrackChoice {
-    fn params(self) -> TrackParams {
-        match self {
-            TrackChoice::Slab => TrackParams::slab(),
-            TrackChoice::Ballasted => TrackParams::ballasted(),
-        }
-    }
-
-    fn name(self) -> &'static str {
-        match self {
-            TrackChoice::Slab => "slab track",
-            TrackChoice::Ballasted => "ballasted track",
-        }
-    }
 }
 
 fn vehicle_name(kind: VehicleKind) -> &'static str {
@@ -69,6 +57,8 @@ enum ImpactChoice {
 }
 
 pub struct Setup {
+    /// The session's dynamics the fields were last filled from.
+    base: Simulation,
     pub track: TrackChoice,
     pub vehicle: VehicleKind,
     pub speed_kmh: f64,
@@ -88,28 +78,61 @@ pub struct Setup {
 
 impl Default for Setup {
     fn default() -> Self {
-        let sim = Simulation::default();
-        Self {
-            track: TrackChoice::Slab,
-            vehicle: sim.vehicle.kind,
+        let mut setup = Self {
+            base: Simulation::default(),
+            track: TrackChoice::Preset,
+            vehicle: VehicleKind::Full,
             speed_kmh: 100.0,
             flat: FlatChoice::Current,
             mode: InputMode::RadiusDeviation,
             impact: ImpactChoice::Midspan,
             impact_fraction: 0.25,
             lateral_mm: 0.0,
-            dt_us: s_to_us(sim.solver.dt),
-            track_length: sim.track.length,
-            modes: sim.track.modes,
-            after_impact_ms: s_to_ms(sim.run.after_impact),
-        }
+            dt_us: 0.0,
+            track_length: 0.0,
+            modes: 0,
+            after_impact_ms: 0.0,
+        };
+        setup.fill();
+        setup
     }
 }
 
 impl Setup {
+    /// Takes the fields from `base` (the session's dynamics) when it changed, e.g. by loading a preset.
+    pub fn follow(&mut self, base: &Simulation) {
+        if &self.base != base {
+            self.base = base.clone();
+            self.fill();
+        }
+    }
+
+    fn fill(&mut self) {
+        let b = &self.base;
+        self.track = TrackChoice::Preset;
+        self.vehicle = b.vehicle.kind;
+        self.dt_us = s_to_us(b.solver.dt);
+        self.track_length = b.track.length;
+        self.modes = b.track.modes;
+        self.after_impact_ms = s_to_ms(b.run.after_impact);
+        (self.impact, self.impact_fraction) = match b.run.impact_at {
+            ImpactPosition::Support => (ImpactChoice::Support, self.impact_fraction),
+            ImpactPosition::Midspan => (ImpactChoice::Midspan, self.impact_fraction),
+            ImpactPosition::Fraction { fraction } => (ImpactChoice::Fraction, fraction),
+        };
+    }
+
+    fn track_name(&self, choice: TrackChoice) -> String {
+        match choice {
+            TrackChoice::Preset => format!("preset: {}", self.base.track.name),
+            TrackChoice::Slab => "slab track (built-in)".into(),
+            TrackChoice::Ballasted => "ballasted track (built-in)".into(),
+        }
+    }
+
     /// The run's parameters: the defaults with this setup's choices.
     pub fn simulation(&self) -> Simulation {
-        let mut sim = Simulation::default();
+        let mut sim = self.base.clone();
         sim.vehicle.kind = self.vehicle;
         sim.track = self.track_params();
         sim.solver.dt = us_to_s(self.dt_us);
@@ -126,10 +149,15 @@ impl Setup {
 
     /// The track the run and the receptance use.
     pub fn track_params(&self) -> TrackParams {
+        let track = match self.track {
+            TrackChoice::Preset => self.base.track.clone(),
+            TrackChoice::Slab => TrackParams::slab(),
+            TrackChoice::Ballasted => TrackParams::ballasted(),
+        };
         TrackParams {
             length: self.track_length,
             modes: self.modes,
-            ..self.track.params()
+            ..track
         }
     }
 
@@ -137,7 +165,9 @@ impl Setup {
     pub fn flat_input(&self, surface: &FlatSurface) -> FlatInput {
         let source = match self.flat {
             FlatChoice::Current => FlatSource::Geometry(Arc::new(*surface)),
-            FlatChoice::Model(name) => Baseline::comparable(name, surface).map_or(FlatSource::None, FlatSource::Baseline),
+            FlatChoice::Model(name) => {
+                Baseline::comparable(name, surface).map_or(FlatSource::None, FlatSource::Baseline)
+            }
             FlatChoice::None => FlatSource::None,
         };
         FlatInput {
@@ -147,12 +177,29 @@ impl Setup {
         }
     }
 
+    /// What a run of this set-up records, for its CSV: `sim` and the flat `params` as a preset.
+    pub fn record(&self, params: &FlatParams, sim: &Simulation) -> RunInputs {
+        let preset = Preset::new("explorer run", &self.describe(), params).with_simulation(sim);
+        RunInputs {
+            wheelflat_version: RunInputs::this_version(),
+            preset,
+            flat: match self.flat {
+                FlatChoice::Current => FlatRecord::Model,
+                FlatChoice::Model(name) => FlatRecord::Baseline { model: name.into() },
+                FlatChoice::None => FlatRecord::None,
+            },
+            input: self.mode,
+            section_mm: self.lateral_mm,
+            speed_kmh: self.speed_kmh,
+        }
+    }
+
     /// One line naming the run's vehicle, track, speed and flat.
     pub fn describe(&self) -> String {
         format!(
             "{} on {}, {:.0} km/h, flat: {}",
             vehicle_name(self.vehicle),
-            self.track.name(),
+            self.track_params().name,
             self.speed_kmh,
             self.flat.name()
         )
@@ -160,118 +207,145 @@ impl Setup {
 
     /// The settings grid; `half_width` of the current flat bounds the lateral section (m).
     pub fn ui(&mut self, ui: &mut egui::Ui, half_width: f64) {
-        egui::Grid::new("dynamics setup").num_columns(2).striped(true).show(ui, |ui| {
-            let label = ui.label("Vehicle");
-            egui::ComboBox::from_id_salt("dynamics vehicle")
-                .selected_text(vehicle_name(self.vehicle))
-                .show_ui(ui, |ui| {
-                    for kind in [VehicleKind::Full, VehicleKind::SingleWheelset, VehicleKind::UnsprungWheelset] {
-                        ui.selectable_value(&mut self.vehicle, kind, vehicle_name(kind));
-                    }
-                })
-                .response
-                .labelled_by(label.id)
-                .on_hover_text(
+        let vehicles = [
+            VehicleKind::Full,
+            VehicleKind::SingleWheelset,
+            VehicleKind::UnsprungWheelset,
+        ]
+        .map(|k| (k, vehicle_name(k).to_string()));
+        let tracks = [TrackChoice::Preset, TrackChoice::Slab, TrackChoice::Ballasted].map(|t| (t, self.track_name(t)));
+        let mut flats = vec![FlatChoice::Current];
+        flats.extend(MODEL_NAMES.iter().map(|&n| FlatChoice::Model(n)));
+        flats.push(FlatChoice::None);
+        let flats: Vec<(FlatChoice, String)> = flats.into_iter().map(|f| (f, f.name())).collect();
+        egui::Grid::new("dynamics setup")
+            .num_columns(2)
+            .striped(true)
+            .show(ui, |ui| {
+                row(
+                    ui,
+                    "Vehicle",
                     "Full: car body, two bogies, four wheelsets. Single: one wheelset under half a bogie frame. \
-                     Unsprung: the wheelset alone with the static axle load.",
+                 Unsprung: the wheelset alone with the static axle load.",
+                    |ui| combo(ui, "dynamics vehicle", &mut self.vehicle, &vehicles),
                 );
-            ui.end_row();
-
-            let label = ui.label("Track");
-            egui::ComboBox::from_id_salt("dynamics track")
-                .selected_text(self.track.name())
-                .show_ui(ui, |ui| {
-                    for t in [TrackChoice::Slab, TrackChoice::Ballasted] {
-                        ui.selectable_value(&mut self.track, t, t.name());
-                    }
-                })
-                .response
-                .labelled_by(label.id)
-                .on_hover_text("Slab: the paper's Table A2. Ballasted: Zhai's standard parameter set.");
-            ui.end_row();
-
-            let label = ui.label("Speed");
-            ui.add(DragValue::new(&mut self.speed_kmh).range(1.0..=500.0).suffix(" km/h"))
-                .labelled_by(label.id);
-            ui.end_row();
-
-            let label = ui.label("Flat");
-            let mut choices = vec![FlatChoice::Current];
-            choices.extend(MODEL_NAMES.iter().map(|&n| FlatChoice::Model(n)));
-            choices.push(FlatChoice::None);
-            egui::ComboBox::from_id_salt("dynamics flat")
-                .selected_text(self.flat.name())
-                .show_ui(ui, |ui| {
-                    for c in choices {
-                        ui.selectable_value(&mut self.flat, c, c.name());
-                    }
-                })
-                .response
-                .labelled_by(label.id)
-                .on_hover_text("The flat model at the sliders, or a Table 1 model of the same depth.");
-            ui.end_row();
-
-            let label = ui.label("Input");
-            ui.horizontal(|ui| {
-                ui.radio_value(&mut self.mode, InputMode::RadiusDeviation, "radius deviation")
-                    .on_hover_text("The radius deviation of the section under the contact, as the paper does.");
-                ui.radio_value(&mut self.mode, InputMode::Trajectory, "wheel-centre trajectory")
-                    .on_hover_text("The lowest point of the rotated profile on a flat rail: sharp edges pivot.");
-            })
-            .response
-            .labelled_by(label.id);
-            ui.end_row();
-
-            let label = ui.label("Lateral section");
-            ui.add(
-                DragValue::new(&mut self.lateral_mm)
-                    .range(0.0..=m_to_mm(half_width).max(0.0))
-                    .speed(0.1)
-                    .suffix(" mm"),
-            )
-            .labelled_by(label.id)
-            .on_hover_text("Lateral position of the section under the contact (0: the centre section).");
-            ui.end_row();
-
-            let label = ui.label("Impact at");
-            ui.horizontal(|ui| {
-                ui.radio_value(&mut self.impact, ImpactChoice::Support, "support");
-                ui.radio_value(&mut self.impact, ImpactChoice::Midspan, "mid-span");
-                ui.radio_value(&mut self.impact, ImpactChoice::Fraction, "fraction of span");
-                if self.impact == ImpactChoice::Fraction {
-                    let label = ui.label("Impact fraction");
-                    ui.add(DragValue::new(&mut self.impact_fraction).range(0.0..=1.0).speed(0.01))
-                        .labelled_by(label.id);
-                }
-            })
-            .response
-            .labelled_by(label.id)
-            .on_hover_text("Where the flat's trailing end lands, relative to the rail supports.");
-            ui.end_row();
-
-            let label = ui.label("Time step");
-            ui.add(DragValue::new(&mut self.dt_us).range(0.1..=200.0).speed(0.1).suffix(" µs"))
-                .labelled_by(label.id)
-                .on_hover_text("Refused above the model's stability limit, which the results report.");
-            ui.end_row();
-
-            let label = ui.label("Rail length");
-            ui.add(DragValue::new(&mut self.track_length).range(2.0..=400.0).suffix(" m"))
-                .labelled_by(label.id)
-                .on_hover_text("Length of the modelled rails; the vehicle runs in the middle.");
-            ui.end_row();
-
-            let label = ui.label("Rail modes");
-            ui.add(DragValue::new(&mut self.modes).range(4..=2000))
-                .labelled_by(label.id)
-                .on_hover_text("Bending modes per rail.");
-            ui.end_row();
-
-            let label = ui.label("After impact");
-            ui.add(DragValue::new(&mut self.after_impact_ms).range(1.0..=1000.0).suffix(" ms"))
-                .labelled_by(label.id)
-                .on_hover_text("Simulated time after the flat has passed the contact (the decay of the impact).");
-            ui.end_row();
-        });
+                row(
+                    ui,
+                    "Track",
+                    "The last preset's track, or a built-in: slab (the paper's Table A2) or ballasted (Zhai's \
+                 standard set). Rail length and modes below apply to each.",
+                    |ui| combo(ui, "dynamics track", &mut self.track, &tracks),
+                );
+                row(ui, "Speed", "", |ui| {
+                    ui.add(DragValue::new(&mut self.speed_kmh).range(1.0..=500.0).suffix(" km/h"))
+                });
+                row(
+                    ui,
+                    "Flat",
+                    "The flat model at the sliders, or a Table 1 model of the same depth.",
+                    |ui| combo(ui, "dynamics flat", &mut self.flat, &flats),
+                );
+                row(ui, "Input", "", |ui| {
+                    ui.horizontal(|ui| {
+                        ui.radio_value(&mut self.mode, InputMode::RadiusDeviation, "radius deviation")
+                            .on_hover_text("The radius deviation of the section under the contact, as the paper does.");
+                        ui.radio_value(&mut self.mode, InputMode::Trajectory, "wheel-centre trajectory")
+                            .on_hover_text(
+                                "The lowest point of the rotated profile on a flat rail: sharp edges pivot.",
+                            );
+                    })
+                    .response
+                });
+                row(
+                    ui,
+                    "Lateral section",
+                    "Lateral position of the section under the contact (0: the centre section).",
+                    |ui| {
+                        let range = 0.0..=m_to_mm(half_width).max(0.0);
+                        ui.add(
+                            DragValue::new(&mut self.lateral_mm)
+                                .range(range)
+                                .speed(0.1)
+                                .suffix(" mm"),
+                        )
+                    },
+                );
+                row(
+                    ui,
+                    "Impact at",
+                    "Where the flat's trailing end lands, relative to the rail supports.",
+                    |ui| {
+                        ui.horizontal(|ui| {
+                            ui.radio_value(&mut self.impact, ImpactChoice::Support, "support");
+                            ui.radio_value(&mut self.impact, ImpactChoice::Midspan, "mid-span");
+                            ui.radio_value(&mut self.impact, ImpactChoice::Fraction, "fraction of span");
+                            if self.impact == ImpactChoice::Fraction {
+                                let label = ui.label("Impact fraction");
+                                ui.add(DragValue::new(&mut self.impact_fraction).range(0.0..=1.0).speed(0.01))
+                                    .labelled_by(label.id);
+                            }
+                        })
+                        .response
+                    },
+                );
+                row(
+                    ui,
+                    "Time step",
+                    "Refused above the model's stability limit, which the results report.",
+                    |ui| {
+                        ui.add(
+                            DragValue::new(&mut self.dt_us)
+                                .range(0.1..=200.0)
+                                .speed(0.1)
+                                .suffix(" µs"),
+                        )
+                    },
+                );
+                row(
+                    ui,
+                    "Rail length",
+                    "Length of the modelled rails; the vehicle runs in the middle.",
+                    |ui| ui.add(DragValue::new(&mut self.track_length).range(2.0..=400.0).suffix(" m")),
+                );
+                row(ui, "Rail modes", "Bending modes per rail.", |ui| {
+                    ui.add(DragValue::new(&mut self.modes).range(4..=2000))
+                });
+                row(
+                    ui,
+                    "After impact",
+                    "Simulated time after the flat has passed the contact (the decay of the impact).",
+                    |ui| {
+                        ui.add(
+                            DragValue::new(&mut self.after_impact_ms)
+                                .range(1.0..=1000.0)
+                                .suffix(" ms"),
+                        )
+                    },
+                );
+            });
     }
+}
+
+/// One row of the grid: `name`, and the widget `add` puts beside it, named by it (for screen readers
+/// and tests) and explained by `tip`.
+fn row(ui: &mut egui::Ui, name: &str, tip: &str, add: impl FnOnce(&mut egui::Ui) -> egui::Response) {
+    let label = ui.label(name);
+    let response = add(ui).labelled_by(label.id);
+    if !tip.is_empty() {
+        response.on_hover_text(tip);
+    }
+    ui.end_row();
+}
+
+/// A combo box choosing `value` among `options` (value, shown name).
+fn combo<T: PartialEq + Copy>(ui: &mut egui::Ui, id: &str, value: &mut T, options: &[(T, String)]) -> egui::Response {
+    let selected = options.iter().find(|(v, _)| v == value).map_or("", |(_, n)| n.as_str());
+    egui::ComboBox::from_id_salt(id)
+        .selected_text(selected)
+        .show_ui(ui, |ui| {
+            for (v, name) in options {
+                ui.selectable_value(value, *v, name.as_str());
+            }
+        })
+        .response
 }
