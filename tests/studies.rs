@@ -148,6 +148,11 @@ fn the_new_flat_peaks_at_a_lower_speed_than_the_worn_one() {
             .fold((0.0, f64::MIN), |a, b| if b.1 > a.1 { b } else { a })
     };
     let (new, worn) = (peak(0), peak(1));
-    assert!(new.0 < worn.0, "new flat peaks at {} km/h, worn at {} km/h", new.0, worn.0);
+    assert!(
+        new.0 < worn.0,
+        "new flat peaks at {} km/h, worn at {} km/h",
+        new.0,
+        worn.0
+    );
     assert!(new.1 > worn.1, "new flat P1 {} N, worn {} N", new.1, worn.1);
 }

@@ -288,8 +288,8 @@ mod tests {
         assert!((row.speed_limit_kmh.unwrap() - exact).abs() < 0.02);
         assert_eq!(row.turning_speeds_kmh, vec![200.0]);
         assert_eq!(row.table_speed_kmh, Some(120.0));
-        let p = shape(120.0);
-        assert!((row.p1_at_table_speed.unwrap() - p).abs() < 3.0);
+        // Linear between the scan's 100 and 150 km/h: 100 + (137.5 − 100)·20/50.
+        assert!((row.p1_at_table_speed.unwrap() - 115.0).abs() < 1e-9);
         assert!(
             row.margin_at_table_speed.unwrap() < 0.0,
             "P1 is above the limit at 120 km/h"
