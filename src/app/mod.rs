@@ -16,6 +16,7 @@ mod preview;
 mod reconstruction;
 mod sections;
 pub mod session;
+mod studies;
 pub mod view3d;
 
 pub use view3d::View3d;
@@ -68,6 +69,7 @@ impl WheelflatApp {
             )),
             Box::new(dynamics::DynamicsWorkspace::default()),
             Box::new(contact::ContactWorkspace::default()),
+            Box::new(studies::StudiesWorkspace::default()),
             Box::new(guide::GuideWorkspace),
         ];
         Self {

@@ -2,7 +2,10 @@
 #![allow(dead_code)]
 
 pub mod cli;
+#[cfg(feature = "gui")]
 pub mod explorer;
 pub mod real_exports;
+#[cfg(feature = "gui")]
 pub mod reconstruction_ui;
 pub mod roughness;
+pub mod study;
