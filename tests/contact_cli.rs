@@ -1,23 +1,8 @@
 //! The contact, jump and profile-export subcommands as scripts use them.
 
-use std::process::{Command, Output};
+mod support;
 
-fn wheelflat(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_wheelflat"))
-        .args(args)
-        .output()
-        .expect("run wheelflat")
-}
-
-fn json(args: &[&str]) -> serde_json::Value {
-    let out = wheelflat(args);
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("valid JSON")
-}
+use support::cli::{json, wheelflat};
 
 fn failure(args: &[&str]) -> String {
     let out = wheelflat(args);
