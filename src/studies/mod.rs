@@ -8,6 +8,7 @@
 pub mod builtin;
 pub mod grid;
 pub mod limits;
+pub mod live;
 pub mod point;
 pub mod runner;
 

@@ -6,7 +6,7 @@
 use super::StudyError;
 use super::grid::{Grid, Value, Variable};
 use super::point::{PointInputs, StudyBase};
-use crate::dynamics::{Control, DynamicsError, RunSummary, simulate};
+use crate::dynamics::{Control, DynamicsError, RunOutput, RunSummary, simulate};
 use rayon::prelude::*;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -57,11 +57,21 @@ pub fn evaluate(
     assignments: &[(Variable, &Value)],
     control: &Control,
 ) -> Option<(PointInputs, Result<RunSummary, String>)> {
+    let (inputs, outcome) = run_point(base, assignments, control)?;
+    Some((inputs, outcome.map(|output| output.summary)))
+}
+
+/// [`evaluate`] with the run's whole output, histories included.
+pub fn run_point(
+    base: &StudyBase,
+    assignments: &[(Variable, &Value)],
+    control: &Control,
+) -> Option<(PointInputs, Result<RunOutput, String>)> {
     let (inputs, run) = base.point(assignments);
     let outcome = match run {
         Err(e) => Err(e),
         Ok(run) => match simulate(&run.sim, &run.flat, run.speed, control) {
-            Ok(output) => Ok(output.summary),
+            Ok(output) => Ok(output),
             Err(DynamicsError::Cancelled) => return None,
             Err(e) => Err(e.to_string()),
         },

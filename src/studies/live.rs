@@ -1,0 +1,497 @@
+//! The explorer's live impact force: for one flat and run set-up, the P1 readout at a chosen speed
+//! (with the impact's force history) and P1–speed curves of the flat and of two references of the same
+//! depth, the Stage-I flat and the haversine flat. A worker computes them on the study runner, the
+//! readout first and then the curves point by point; a newer set-up cancels it and starts again.
+
+use super::StudyError;
+use super::grid::{Axis, Grid, Value, Variable};
+use super::point::{FlatChoice, StudyBase};
+use super::runner::{Progress, Study, run_point, run_points};
+use crate::dynamics::{Control, InputMode, RunSummary, Simulation};
+use crate::geometry::{FlatParams, FlatSurface, Stage};
+use crate::units::kmh_to_mps;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex, MutexGuard};
+
+/// What the live figures are computed for.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LiveInputs {
+    /// Vehicle, track, solver and run (with the impact position).
+    pub sim: Simulation,
+    pub params: FlatParams,
+    pub mode: InputMode,
+    /// Lateral position of the section under the contact, m.
+    pub lateral_offset: f64,
+    /// Speed of the readout, km/h.
+    pub speed_kmh: f64,
+    /// Speeds of the curves, km/h.
+    pub curve_kmh: Vec<f64>,
+}
+
+/// The curves' speeds when none are chosen: 20 speeds, 20 … 400 km/h.
+pub fn default_curve_kmh() -> Vec<f64> {
+    (1..=20).map(|k| 20.0 * k as f64).collect()
+}
+
+/// One of the P1–speed curves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Curve {
+    /// The flat of the parameters.
+    Flat,
+    /// The new flat (β = 1, γ = 0) of the same d, α, Rw, Rr.
+    StageI,
+    /// The haversine flat of the same depth (Table 1).
+    Haversine,
+}
+
+impl Curve {
+    /// In the order they are computed (and stored in [`LiveFigures::curves`]).
+    pub const ALL: [Curve; 3] = [Curve::Flat, Curve::StageI, Curve::Haversine];
+
+    /// The study's `model` name of the curve's flat.
+    pub fn model(self) -> &'static str {
+        match self {
+            Curve::Flat => "flat",
+            Curve::StageI => "new",
+            Curve::Haversine => "haversine",
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Curve::Flat => "this flat",
+            Curve::StageI => "Stage-I flat, same depth",
+            Curve::Haversine => "haversine flat, same depth",
+        }
+    }
+}
+
+/// The run at the readout speed.
+#[derive(Debug, Clone)]
+pub struct Readout {
+    pub speed_kmh: f64,
+    pub summary: RunSummary,
+    pub stage: Stage,
+    /// The flat wheel's force from [`FORCE_WINDOW`] before P1 to after it: (time, s; force, N).
+    pub force: Vec<[f64; 2]>,
+}
+
+/// The force history kept around P1: this long before and after it, s.
+pub const FORCE_WINDOW: (f64, f64) = (3e-3, 12e-3);
+
+impl Readout {
+    /// P1 over the flat wheel's static load.
+    pub fn p1_ratio(&self) -> f64 {
+        self.summary.p1 / self.summary.static_load
+    }
+}
+
+/// One point of a curve.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CurvePoint {
+    pub speed_kmh: f64,
+    /// P1 and the static load, N, or why the point could not be run.
+    pub outcome: Result<(f64, f64), String>,
+}
+
+/// What is computed so far for one set of inputs.
+#[derive(Debug, Clone)]
+pub struct LiveFigures {
+    pub inputs: LiveInputs,
+    pub readout: Option<Result<Readout, String>>,
+    /// The points of each curve of [`Curve::ALL`] finished so far, by speed.
+    pub curves: [Vec<CurvePoint>; 3],
+    /// Every figure is there.
+    pub complete: bool,
+}
+
+impl LiveFigures {
+    fn new(inputs: LiveInputs) -> Self {
+        Self {
+            inputs,
+            readout: None,
+            curves: Default::default(),
+            complete: false,
+        }
+    }
+}
+
+impl LiveInputs {
+    /// The study every live figure is a point of.
+    fn base(&self) -> StudyBase {
+        StudyBase {
+            sim: self.sim.clone(),
+            params: self.params,
+            flat: FlatChoice::Model,
+            mode: self.mode,
+            lateral_offset: self.lateral_offset,
+            speed: kmh_to_mps(self.speed_kmh),
+        }
+    }
+
+    /// The curves as one study: the curves' models (outer) × the speeds, so that curve `c` is the
+    /// points `c·n … (c + 1)·n − 1` of `n` speeds.
+    pub fn curve_study(&self) -> Result<Study, StudyError> {
+        let models = Axis {
+            variable: Variable::Model,
+            values: Curve::ALL.iter().map(|c| Value::Name(c.model().into())).collect(),
+        };
+        let speeds = Axis {
+            variable: Variable::SpeedKmh,
+            values: self.curve_kmh.iter().map(|&v| Value::Number(v)).collect(),
+        };
+        Ok(Study {
+            base: self.base(),
+            grid: Grid::new(vec![models, speeds])?,
+        })
+    }
+}
+
+/// The readout of `inputs`: the run of the flat at the readout speed; None when cancelled.
+pub fn readout(inputs: &LiveInputs, control: &Control) -> Option<Result<Readout, String>> {
+    let speed = Value::Number(inputs.speed_kmh);
+    let (point, outcome) = run_point(&inputs.base(), &[(Variable::SpeedKmh, &speed)], control)?;
+    Some(outcome.and_then(|output| {
+        let stage = FlatSurface::new(&point.params).map_err(|e| e.to_string())?.stage();
+        let s = output.summary;
+        let wheel = 2 * inputs.sim.run.flat_wheelset + inputs.sim.run.flat_side.index();
+        let h = &output.histories;
+        let (from, to) = (s.p1_time - FORCE_WINDOW.0, s.p1_time + FORCE_WINDOW.1);
+        let force = h
+            .time
+            .iter()
+            .zip(&h.wheel_force[wheel])
+            .filter(|&(&t, _)| (from..=to).contains(&t))
+            .map(|(&t, &f)| [t, f])
+            .collect();
+        Ok(Readout {
+            speed_kmh: point.speed_kmh,
+            summary: s,
+            stage,
+            force,
+        })
+    }))
+}
+
+/// Computes every figure of `figures`' inputs into it: the readout, then each curve on `threads`
+/// threads (None: all cores), calling `changed` after each new figure. Returns early, incomplete, on a
+/// cancel.
+pub fn compute(figures: &Mutex<LiveFigures>, threads: Option<usize>, control: &Control, changed: &dyn Fn()) {
+    let inputs = lock(figures).inputs.clone();
+    let Some(readout) = readout(&inputs, control) else {
+        return;
+    };
+    lock(figures).readout = Some(readout);
+    changed();
+    let study = match inputs.curve_study() {
+        Ok(study) => study,
+        Err(e) => {
+            // Without curves (no speeds) the readout is all there is.
+            if !inputs.curve_kmh.is_empty() {
+                eprintln!("live curves: {e}");
+            }
+            lock(figures).complete = true;
+            return changed();
+        }
+    };
+    let n = inputs.curve_kmh.len();
+    for c in 0..Curve::ALL.len() {
+        let indices: Vec<usize> = (c * n..(c + 1) * n).collect();
+        let ran = run_points(&study, &indices, threads, control, &Progress::default(), |point| {
+            let outcome = point
+                .outcome
+                .as_ref()
+                .map(|s| (s.p1, s.static_load))
+                .map_err(Clone::clone);
+            let mut f = lock(figures);
+            let curve = &mut f.curves[c];
+            let at = curve.partition_point(|p| p.speed_kmh < point.inputs.speed_kmh);
+            curve.insert(
+                at,
+                CurvePoint {
+                    speed_kmh: point.inputs.speed_kmh,
+                    outcome,
+                },
+            );
+            drop(f);
+            changed();
+            Ok(())
+        });
+        if control.is_cancelled() {
+            return;
+        }
+        if let Err(e) = ran {
+            let failed = CurvePoint {
+                speed_kmh: f64::NAN,
+                outcome: Err(e.to_string()),
+            };
+            lock(figures).curves[c].push(failed);
+        }
+    }
+    lock(figures).complete = true;
+    changed();
+}
+
+fn lock(figures: &Mutex<LiveFigures>) -> MutexGuard<'_, LiveFigures> {
+    figures.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// One computation: its cancel and its figures.
+struct Computation {
+    control: Arc<Control>,
+    figures: Arc<Mutex<LiveFigures>>,
+}
+
+/// Keeps the live figures on the latest inputs: each [`LiveRunner::start`] cancels the computation
+/// still running (it stops within a few hundred time steps) and starts one for the new inputs on its
+/// own thread. The figures of the newest computation are read while it fills them in.
+pub struct LiveRunner {
+    threads: Option<usize>,
+    changed: Arc<dyn Fn() + Send + Sync>,
+    current: Option<Computation>,
+    /// The last figures with a readout of a superseded computation, shown (as stale) until the newest
+    /// has its own.
+    previous: Option<LiveFigures>,
+    /// Computations whose thread has not ended, the cancelled ones included.
+    alive: Arc<AtomicUsize>,
+    started: usize,
+}
+
+/// Counts a computation's thread as alive until it ends, however it ends.
+struct Alive(Arc<AtomicUsize>);
+
+impl Drop for Alive {
+    fn drop(&mut self) {
+        self.0.fetch_sub(1, Ordering::SeqCst);
+    }
+}
+
+impl LiveRunner {
+    /// Computations on `threads` threads (None: all cores); `changed` is called from the worker after
+    /// each new figure (to wake the UI).
+    pub fn new(threads: Option<usize>, changed: impl Fn() + Send + Sync + 'static) -> Self {
+        Self {
+            threads,
+            changed: Arc::new(changed),
+            current: None,
+            previous: None,
+            alive: Arc::new(AtomicUsize::new(0)),
+            started: 0,
+        }
+    }
+
+    /// Starts computing the figures of `inputs`; the computation still running is cancelled.
+    pub fn start(&mut self, inputs: LiveInputs) {
+        self.stop();
+        if let Some(old) = self.current.take() {
+            let old = lock(&old.figures).clone();
+            if old.readout.is_some() {
+                self.previous = Some(old);
+            }
+        }
+        let control = Arc::new(Control::default());
+        let figures = Arc::new(Mutex::new(LiveFigures::new(inputs)));
+        let (c, f, changed, threads) = (
+            Arc::clone(&control),
+            Arc::clone(&figures),
+            Arc::clone(&self.changed),
+            self.threads,
+        );
+        self.alive.fetch_add(1, Ordering::SeqCst);
+        let alive = Alive(Arc::clone(&self.alive));
+        let spawned = std::thread::Builder::new()
+            .name("wheelflat live".into())
+            .spawn(move || {
+                let _alive = alive;
+                let work = std::panic::AssertUnwindSafe(|| compute(&f, threads, &c, &*changed));
+                if std::panic::catch_unwind(work).is_err() {
+                    let mut figures = lock(&f);
+                    figures
+                        .readout
+                        .get_or_insert(Err("internal error in the live computation".into()));
+                    figures.complete = true;
+                }
+                changed();
+            });
+        if let Err(e) = spawned {
+            let mut f = lock(&figures);
+            f.readout = Some(Err(format!("cannot start the live computation: {e}")));
+            f.complete = true;
+        }
+        self.started += 1;
+        self.current = Some(Computation { control, figures });
+    }
+
+    /// Cancels the running computation; what it finished is kept.
+    pub fn stop(&self) {
+        if let Some(c) = &self.current {
+            c.control.cancel();
+        }
+    }
+
+    /// The inputs of the newest computation.
+    pub fn inputs(&self) -> Option<LiveInputs> {
+        self.current.as_ref().map(|c| lock(&c.figures).inputs.clone())
+    }
+
+    /// The newest computation's figures as far as they go.
+    pub fn figures(&self) -> Option<LiveFigures> {
+        self.current.as_ref().map(|c| lock(&c.figures).clone())
+    }
+
+    /// The figures of the last superseded computation that had a readout.
+    pub fn previous(&self) -> Option<&LiveFigures> {
+        self.previous.as_ref()
+    }
+
+    /// The newest computation is still running (not complete and not cancelled).
+    pub fn computing(&self) -> bool {
+        self.current
+            .as_ref()
+            .is_some_and(|c| !c.control.is_cancelled() && !lock(&c.figures).complete)
+    }
+
+    /// Computation threads that have not ended, cancelled ones included.
+    pub fn alive(&self) -> usize {
+        self.alive.load(Ordering::SeqCst)
+    }
+
+    /// Computations started so far.
+    pub fn started(&self) -> usize {
+        self.started
+    }
+}
+
+impl Drop for LiveRunner {
+    fn drop(&mut self) {
+        self.stop();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::{TrackParams, VehicleKind, simulate};
+    use std::time::{Duration, Instant};
+
+    /// A quick set-up: one wheelset on a short rail, a few curve speeds.
+    fn quick() -> LiveInputs {
+        let mut sim = Simulation::default();
+        sim.vehicle.kind = VehicleKind::SingleWheelset;
+        sim.track = TrackParams {
+            length: 16.0,
+            modes: 60,
+            ..TrackParams::default()
+        };
+        sim.run.after_impact = 0.01;
+        LiveInputs {
+            sim,
+            params: FlatParams {
+                beta: 2.0,
+                gamma: 0.8,
+                ..FlatParams::default()
+            },
+            mode: InputMode::RadiusDeviation,
+            lateral_offset: 0.0,
+            speed_kmh: 120.0,
+            curve_kmh: vec![60.0, 120.0, 180.0],
+        }
+    }
+
+    fn wait(runner: &LiveRunner, until: impl Fn(&LiveRunner) -> bool) {
+        let start = Instant::now();
+        while !until(runner) {
+            assert!(
+                start.elapsed() < Duration::from_secs(60),
+                "the live computation did not finish"
+            );
+            std::thread::sleep(Duration::from_millis(2));
+        }
+    }
+
+    #[test]
+    fn the_readout_is_the_engine_run_of_the_flat() {
+        let inputs = quick();
+        let readout = readout(&inputs, &Control::default()).unwrap().unwrap();
+        let flat = FlatChoice::Model.source(&inputs.params).unwrap();
+        let flat = crate::dynamics::FlatInput {
+            source: flat,
+            mode: inputs.mode,
+            lateral_offset: 0.0,
+        };
+        let direct = simulate(&inputs.sim, &flat, kmh_to_mps(120.0), &Control::default()).unwrap();
+        assert_eq!(readout.summary.p1, direct.summary.p1);
+        assert_eq!(readout.summary.contact_loss, direct.summary.contact_loss);
+        assert_eq!(readout.stage, Stage::EdgeWorn);
+        assert!(readout.p1_ratio() > 1.0, "an impact above the static load");
+        // The force history is the window around P1 and holds P1.
+        let (t0, t1) = (readout.force[0][0], readout.force.last().unwrap()[0]);
+        let p1_time = readout.summary.p1_time;
+        assert!(t0 >= p1_time - FORCE_WINDOW.0 && t1 <= p1_time + FORCE_WINDOW.1 && t0 < p1_time && t1 > p1_time);
+        assert!(readout.force.iter().any(|p| p[1] == readout.summary.p1));
+    }
+
+    #[test]
+    fn the_curves_fill_in_by_speed_with_their_references() {
+        let figures = Mutex::new(LiveFigures::new(quick()));
+        let calls = AtomicUsize::new(0);
+        compute(&figures, Some(2), &Control::default(), &|| {
+            calls.fetch_add(1, Ordering::SeqCst);
+        });
+        let f = figures.into_inner().unwrap();
+        assert!(f.complete);
+        // The readout, every point, and the end.
+        assert_eq!(calls.load(Ordering::SeqCst), 1 + 9 + 1);
+        let readout = f.readout.unwrap().unwrap();
+        for curve in &f.curves {
+            let speeds: Vec<f64> = curve.iter().map(|p| p.speed_kmh).collect();
+            assert_eq!(speeds, [60.0, 120.0, 180.0]);
+        }
+        // The flat's 120 km/h point is the readout's run.
+        assert_eq!(
+            f.curves[0][1].outcome,
+            Ok((readout.summary.p1, readout.summary.static_load))
+        );
+        // The references are other flats: other forces.
+        let p1 = |c: usize| f.curves[c][1].outcome.clone().unwrap().0;
+        assert_ne!(p1(0), p1(1));
+        assert_ne!(p1(0), p1(2));
+    }
+
+    #[test]
+    fn a_new_start_cancels_the_running_computation() {
+        let mut runner = LiveRunner::new(Some(2), || {});
+        let slow = LiveInputs {
+            curve_kmh: (1..=40).map(|k| 5.0 * k as f64).collect(),
+            ..quick()
+        };
+        runner.start(slow);
+        wait(&runner, |r| r.figures().is_some_and(|f| f.readout.is_some()));
+        let last = LiveInputs {
+            speed_kmh: 150.0,
+            ..quick()
+        };
+        runner.start(last.clone());
+        // The first is cancelled and ends long before its 120 curve points would have.
+        assert_eq!(runner.previous().unwrap().inputs.speed_kmh, 120.0);
+        wait(&runner, |r| !r.computing());
+        wait(&runner, |r| r.alive() == 0);
+        let f = runner.figures().unwrap();
+        assert!(f.complete && f.inputs == last);
+        assert_eq!(f.readout.unwrap().unwrap().speed_kmh, 150.0);
+        assert_eq!(runner.started(), 2);
+    }
+
+    #[test]
+    fn stop_leaves_the_figures_incomplete_and_nothing_running() {
+        let mut runner = LiveRunner::new(Some(1), || {});
+        runner.start(LiveInputs {
+            curve_kmh: (1..=40).map(|k| 5.0 * k as f64).collect(),
+            ..quick()
+        });
+        runner.stop();
+        assert!(!runner.computing());
+        wait(&runner, |r| r.alive() == 0);
+        assert!(!runner.figures().unwrap().complete);
+    }
+}
