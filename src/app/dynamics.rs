@@ -10,6 +10,7 @@ mod setup;
 use super::Workspace;
 use super::export::export_figure;
 use super::jobs::{Outcome, Task};
+use super::run_request::RunRequest;
 use super::session::{Level, Session};
 use crate::dynamics::{
     DynamicsError, FlatInput, FlatSource, Receptance, RunOutput, Simulation, TrackParams, receptance, simulate,
@@ -20,6 +21,7 @@ use crate::io::run_record::RunInputs;
 use crate::units::{kmh_to_mps, ms_to_s, n_to_kn, s_to_ms, s_to_us};
 use animation::{Animation, sample_at};
 use egui::RichText;
+pub use setup::FlatChoice;
 use setup::Setup;
 use std::f64::consts::PI;
 use std::path::PathBuf;
@@ -148,6 +150,21 @@ impl DynamicsWorkspace {
             description: self.setup.describe(),
         });
         self.status = Status::Running;
+    }
+
+    /// Sets up and starts the run another tab asks for, on its flat's parameters.
+    fn open(&mut self, ctx: &egui::Context, session: &mut Session, request: &RunRequest) {
+        if request.params != session.params && !session.set_params(request.params) {
+            return;
+        }
+        let matched = self.setup.open(request);
+        self.start(ctx, session);
+        if !matched {
+            session.inform(
+                Level::Warning,
+                "the run's vehicle or track is not the Dynamics tab's; it runs on the closest set-up",
+            );
+        }
     }
 
     fn poll(&mut self, session: &mut Session) {
@@ -405,8 +422,17 @@ impl Workspace for DynamicsWorkspace {
         "Dynamics"
     }
 
-    fn ui(&mut self, ui: &mut egui::Ui, session: &mut Session) {
+    fn sync(&mut self, ctx: &egui::Context, session: &mut Session) -> bool {
         self.setup.follow(&session.simulation);
+        let request = session.run_request.take();
+        if let Some(request) = &request {
+            self.open(ctx, session, request);
+        }
+        session.dynamics_setup = self.setup.run_setup();
+        request.is_some()
+    }
+
+    fn ui(&mut self, ui: &mut egui::Ui, session: &mut Session) {
         self.poll(session);
         if let Some(result) = self.receptance.poll() {
             self.receptance_done(result);

@@ -9,11 +9,13 @@ mod export;
 mod guide;
 mod history;
 mod jobs;
+mod live;
 mod parameters;
 mod plotting;
 mod presets;
 mod preview;
 mod reconstruction;
+pub mod run_request;
 mod sections;
 pub mod session;
 mod studies;
@@ -28,6 +30,11 @@ use session::{Level, Session};
 pub trait Workspace {
     fn title(&self) -> &'static str;
     fn ui(&mut self, ui: &mut egui::Ui, session: &mut Session);
+    /// Runs every frame for every workspace, shown or not, before the active one draws: shares what
+    /// the other tabs read from this one and takes the requests addressed to it. True brings it forward.
+    fn sync(&mut self, _ctx: &egui::Context, _session: &mut Session) -> bool {
+        false
+    }
     /// Files dropped on the window; a workspace that takes them returns true and is brought forward.
     fn take_files(&mut self, _ctx: &egui::Context, _paths: &[std::path::PathBuf]) -> bool {
         false
@@ -221,6 +228,12 @@ impl eframe::App for WheelflatApp {
             && let Some(k) = self.workspaces.iter_mut().position(|w| w.take_files(&ctx, &dropped))
         {
             self.active = k;
+        }
+
+        for (k, w) in self.workspaces.iter_mut().enumerate() {
+            if w.sync(&ctx, &mut self.session) {
+                self.active = k;
+            }
         }
 
         egui::Panel::top("menu").show(ui, |ui| self.menu_bar(ui));

@@ -1,6 +1,8 @@
-//! The flat workspace: the 3D preview of the flat on the tread above the section plots.
+//! The flat workspace: the 3D preview of the flat on the tread above the section plots and, beside
+//! them, the live impact force.
 
 use super::Workspace;
+use super::live::LivePanel;
 use super::sections::SectionsPanel;
 use super::session::Session;
 use super::view3d::View3d;
@@ -10,6 +12,7 @@ pub struct FlatWorkspace {
     view: View3d,
     mesh_version: u64,
     sections: SectionsPanel,
+    live: LivePanel,
 }
 
 impl FlatWorkspace {
@@ -18,6 +21,7 @@ impl FlatWorkspace {
             view: View3d::new(render_state),
             mesh_version: u64::MAX,
             sections: SectionsPanel::default(),
+            live: LivePanel,
         }
     }
 }
@@ -57,7 +61,10 @@ impl Workspace for FlatWorkspace {
         let response = ui.allocate_ui(egui::vec2(ui.available_width(), height), |ui| self.view.ui(ui));
         session.view_rect = Some(response.response.rect);
         ui.separator();
-        ui.heading("Sections");
-        self.sections.ui(ui, session);
+        ui.columns(2, |columns| {
+            columns[0].heading("Sections");
+            self.sections.ui(&mut columns[0], session);
+            self.live.ui(&mut columns[1], session);
+        });
     }
 }

@@ -28,6 +28,10 @@ pub struct Settings {
     pub overlays: Vec<String>,
     pub preset_path: String,
     pub export_path: String,
+    /// The Flat tab's impact force follows every change (off: it holds, for slow machines).
+    pub live: bool,
+    /// Speed of the live P1 readout, km/h.
+    pub live_speed_kmh: f64,
 }
 
 impl Default for Settings {
@@ -40,6 +44,8 @@ impl Default for Settings {
             overlays: vec!["chord".into(), "haversine".into()],
             preset_path: "wheelflat-preset.json".into(),
             export_path: "wheelflat-export.png".into(),
+            live: true,
+            live_speed_kmh: 200.0,
         }
     }
 }
@@ -146,6 +152,12 @@ pub struct Session {
     pub screenshot_request: Option<std::path::PathBuf>,
     /// Where the 3D view was drawn last frame, in points.
     pub view_rect: Option<egui::Rect>,
+    /// The Dynamics tab's set-up, as it was last frame.
+    pub dynamics_setup: super::run_request::RunSetup,
+    /// A run for the Dynamics tab to open.
+    pub run_request: Option<super::run_request::RunRequest>,
+    /// The Flat tab's live impact force (made with the first frame that shows it).
+    pub live: Option<crate::studies::live::LiveRunner>,
 }
 
 const NOT_RESTORED: &str = "the saved session could not be restored; starting from the default flat";
@@ -192,6 +204,9 @@ impl Session {
             dialogs: std::env::var_os("WHEELFLAT_NO_DIALOGS").is_none(),
             screenshot_request: None,
             view_rect: None,
+            dynamics_setup: Default::default(),
+            run_request: None,
+            live: None,
         }
     }
 

@@ -1,21 +1,25 @@
 //! The studies workspace: a study of one or two varied parameters set up from the current flat and
 //! dynamics, run on a worker with progress and cancel (the same runner as `wheelflat study`), its curves
 //! or heatmap filling in as points finish, and exports of the figure (PNG, SVG, CSV) and the study file.
+//! A click on a finished point opens its run in the Dynamics tab.
 
 use super::Workspace;
 use super::export::export_figure;
 use super::jobs::{Outcome, Task};
 use super::plotting;
+use super::run_request::{RunRequest, RunSetup};
 use super::session::{Level, Session};
 use crate::dynamics::Control;
 use crate::io::figure::Figure;
+use crate::io::figure::SeriesKind;
 use crate::io::preset::Preset;
 use crate::io::run_record::{FlatRecord, RunInputs};
-use crate::io::study_figure::{Layout, VALUE_COLUMNS, study_figure};
+use crate::io::study_figure::{Layout, VALUE_COLUMNS, study_figure, study_figure_indexed};
 use crate::io::study_file::{Row, StudyDefinition, StudyTable};
-use crate::studies::{Axis, FlatChoice, Grid, Progress, RunEnd, Study, StudyBase, run_points};
+use crate::studies::{Axis, FlatChoice, Grid, PointInputs, Progress, RunEnd, Study, StudyBase, run_points};
 use crate::units::kmh_to_mps;
 use egui::RichText;
+use egui_plot::PlotPoint;
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 
@@ -23,8 +27,15 @@ use std::sync::{Arc, Mutex};
 struct Running {
     definition: StudyDefinition,
     rows: Arc<Mutex<Vec<Row>>>,
+    /// The inputs of each finished point, by index.
+    points: Arc<Mutex<Vec<Option<PointInputs>>>>,
+    /// What every point runs on.
+    setup: RunSetup,
     progress: Arc<Progress>,
 }
+
+/// How near a click must be to a curve's point to open its run, points.
+const CLICK_RADIUS: f32 = 16.0;
 
 pub struct StudiesWorkspace {
     first: String,
@@ -100,9 +111,15 @@ impl StudiesWorkspace {
             }
         };
         let rows = Arc::new(Mutex::new(Vec::new()));
+        let points = Arc::new(Mutex::new(vec![None; study.grid.len()]));
+        let setup = RunSetup {
+            sim: study.base.sim.clone(),
+            mode: study.base.mode,
+            lateral_offset: study.base.lateral_offset,
+        };
         let progress = Arc::new(Progress::default());
         progress.start(0, study.grid.len());
-        let (sink_rows, worker_progress) = (Arc::clone(&rows), Arc::clone(&progress));
+        let (sink_rows, sink_points, worker_progress) = (Arc::clone(&rows), Arc::clone(&points), Arc::clone(&progress));
         let threads = (self.threads > 0).then_some(self.threads);
         let p2_cutoff = study.base.sim.run.p2_cutoff_hz;
         let wake = ctx.clone();
@@ -113,6 +130,13 @@ impl StudiesWorkspace {
                     .lock()
                     .unwrap_or_else(|e| e.into_inner())
                     .push(Row::of(result, p2_cutoff));
+                if let Some(slot) = sink_points
+                    .lock()
+                    .unwrap_or_else(|e| e.into_inner())
+                    .get_mut(result.index)
+                {
+                    *slot = Some(result.inputs.clone());
+                }
                 wake.request_repaint();
                 Ok(())
             })
@@ -121,6 +145,8 @@ impl StudiesWorkspace {
         self.current = Some(Running {
             definition,
             rows,
+            points,
+            setup,
             progress,
         });
         self.status = "running".into();
@@ -150,6 +176,37 @@ impl StudiesWorkspace {
 
     fn figure(&self) -> Option<Figure> {
         study_figure(&self.table()?, self.value, Layout::Auto).ok()
+    }
+
+    /// The run of the finished point drawn at `screen` (a heatmap's cell, or a curve's point near it),
+    /// for the Dynamics tab.
+    fn run_at(&self, screen: egui::Pos2, transform: &egui_plot::PlotTransform) -> Option<RunRequest> {
+        let c = self.current.as_ref()?;
+        let (figure, indices) = study_figure_indexed(&self.table()?, self.value, Layout::Auto).ok()?;
+        let at = transform.value_from_position(screen);
+        let mut best: Option<(f32, usize)> = None;
+        for (series, index) in figure.series.iter().zip(&indices) {
+            for (p, &i) in series.points.iter().zip(index) {
+                let distance = match &series.kind {
+                    SeriesKind::Heat { cell, .. } => {
+                        let inside = (p[0] - at.x).abs() <= 0.5 * cell[0] && (p[1] - at.y).abs() <= 0.5 * cell[1];
+                        if !inside {
+                            continue;
+                        }
+                        0.0
+                    }
+                    _ => transform
+                        .position_from_point(&PlotPoint::new(p[0], p[1]))
+                        .distance(screen),
+                };
+                if distance <= CLICK_RADIUS && best.is_none_or(|(d, _)| distance < d) {
+                    best = Some((distance, i));
+                }
+            }
+        }
+        let points = c.points.lock().unwrap_or_else(|e| e.into_inner());
+        let point = points.get(best?.1)?.as_ref()?;
+        Some(RunRequest::of_point(&c.setup, point))
     }
 
     fn setup_ui(&mut self, ui: &mut egui::Ui, session: &mut Session) {
@@ -250,13 +307,22 @@ impl Workspace for StudiesWorkspace {
             ui.label("Set up a study of one or two parameters and run it; the plot fills in as points finish.");
             return;
         };
+        ui.label(RichText::new("Click a finished point to open its run in the Dynamics tab.").small());
         let hover = figure.clone();
-        egui_plot::Plot::new("study plot")
+        let response = egui_plot::Plot::new("study plot")
             .label_formatter(move |pos| Some(hover_text(&hover, pos)))
             .x_axis_label(figure.x_label.clone())
             .y_axis_label(figure.y_label.clone())
             .legend(egui_plot::Legend::default())
             .show(ui, |plot_ui| plotting::draw(plot_ui, &figure));
+        let plot = response.response;
+        plot.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Canvas, true, "study plot"));
+        if plot.clicked()
+            && let Some(screen) = plot.interact_pointer_pos()
+            && let Some(request) = self.run_at(screen, &response.transform)
+        {
+            session.run_request = Some(request);
+        }
     }
 }
 

@@ -34,6 +34,15 @@ pub const VALUE_COLUMNS: &[&str] = COLUMNS.split_at(10).1.split_at(8).0;
 /// The figure of `value` (one of [`VALUE_COLUMNS`]) over the study's grid. Points not yet computed or
 /// failed are left out (gaps in curves, blank cells).
 pub fn study_figure(table: &StudyTable, value: &str, layout: Layout) -> Result<Figure, String> {
+    study_figure_indexed(table, value, layout).map(|(figure, _)| figure)
+}
+
+/// [`study_figure`] with the grid index of each point of each series.
+pub fn study_figure_indexed(
+    table: &StudyTable,
+    value: &str,
+    layout: Layout,
+) -> Result<(Figure, Vec<Vec<usize>>), String> {
     if !VALUE_COLUMNS.contains(&value) {
         return Err(format!(
             "cannot plot '{value}': use one of {}",
@@ -59,7 +68,7 @@ pub fn study_figure(table: &StudyTable, value: &str, layout: Layout) -> Result<F
         (_, Layout::Curves { along }) => along.min(1),
         (_, Layout::Auto) if numeric(&axes[0]) && numeric(&axes[1]) => {
             heatmap(&mut figure, axes, &values, value);
-            return Ok(figure);
+            return Ok((figure, vec![(0..grid.len()).collect()]));
         }
         (_, Layout::Auto) => usize::from(!numeric(&axes[0])),
     };
@@ -73,8 +82,9 @@ pub fn study_figure(table: &StudyTable, value: &str, layout: Layout) -> Result<F
     } else {
         vec![None]
     };
+    let mut indices = Vec::new();
     for (c, curve) in curves.iter().enumerate() {
-        let points: Vec<[f64; 2]> = x_axis
+        let (points, index): (Vec<[f64; 2]>, Vec<usize>) = x_axis
             .values
             .iter()
             .enumerate()
@@ -85,9 +95,10 @@ pub fn study_figure(table: &StudyTable, value: &str, layout: Layout) -> Result<F
                     _ => c * axes[1].values.len() + i,
                 };
                 let y = values[index];
-                y.is_finite().then(|| [x_of(i, v), y])
+                y.is_finite().then(|| ([x_of(i, v), y], index))
             })
-            .collect();
+            .unzip();
+        indices.push(index);
         let name = match curve {
             Some(v) => format!("{}={v}", axes[1 - along].variable.column()),
             None => value.to_string(),
@@ -103,7 +114,7 @@ pub fn study_figure(table: &StudyTable, value: &str, layout: Layout) -> Result<F
         let names: Vec<String> = x_axis.values.iter().map(Value::to_string).collect();
         figure.x_label = format!("{} (0 … {}: {})", figure.x_label, names.len() - 1, names.join(", "));
     }
-    Ok(figure)
+    Ok((figure, indices))
 }
 
 fn heatmap(figure: &mut Figure, axes: &[Axis], values: &[f64], value: &str) {

@@ -2,6 +2,7 @@
 //! solver's step, on top of the session's dynamics (from the last preset loaded), and how they become
 //! the engine's [`Simulation`] and [`FlatInput`] and the run's record.
 
+use crate::app::run_request::{RunRequest, RunSetup};
 use crate::dynamics::{FlatInput, FlatSource, ImpactPosition, InputMode, Simulation, TrackParams, VehicleKind};
 use crate::geometry::baselines::{Baseline, MODEL_NAMES};
 use crate::geometry::{FlatParams, FlatSurface};
@@ -112,8 +113,25 @@ impl Setup {
     }
 
     fn fill(&mut self) {
-        let b = &self.base;
-        self.track = TrackChoice::Preset;
+        let base = self.base.clone();
+        self.fill_from(&base);
+    }
+
+    /// Takes the fields from `sim`, whose track is the base's or a built-in (with its own length and
+    /// modes).
+    fn fill_from(&mut self, b: &Simulation) {
+        let rails = |t: TrackParams| TrackParams {
+            length: b.track.length,
+            modes: b.track.modes,
+            ..t
+        };
+        self.track = if rails(TrackParams::slab()) == b.track && rails(self.base.track.clone()) != b.track {
+            TrackChoice::Slab
+        } else if rails(TrackParams::ballasted()) == b.track && rails(self.base.track.clone()) != b.track {
+            TrackChoice::Ballasted
+        } else {
+            TrackChoice::Preset
+        };
         self.vehicle = b.vehicle.kind;
         self.dt_us = s_to_us(b.solver.dt);
         self.track_length = b.track.length;
@@ -132,6 +150,28 @@ impl Setup {
             TrackChoice::Slab => "slab track (built-in)".into(),
             TrackChoice::Ballasted => "ballasted track (built-in)".into(),
         }
+    }
+
+    /// What the other tabs read of this set-up.
+    pub fn run_setup(&self) -> RunSetup {
+        RunSetup {
+            sim: self.simulation(),
+            mode: self.mode,
+            lateral_offset: mm_to_m(self.lateral_mm),
+        }
+    }
+
+    /// Sets up the run `request` asks for. False when its vehicle or track is not one this set-up can
+    /// make from the session's dynamics (the run then uses the closest it can).
+    pub fn open(&mut self, request: &RunRequest) -> bool {
+        if self.simulation() != request.setup.sim {
+            self.fill_from(&request.setup.sim);
+        }
+        self.speed_kmh = request.speed_kmh;
+        self.flat = request.flat;
+        self.mode = request.setup.mode;
+        self.lateral_mm = m_to_mm(request.setup.lateral_offset);
+        self.run_setup() == request.setup
     }
 
     /// The run's parameters: the defaults with this setup's choices.
