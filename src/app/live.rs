@@ -13,6 +13,11 @@ use crate::studies::live::{Curve, LiveFigures, LiveInputs, LiveRunner, Readout, 
 use crate::units::{n_to_kn, s_to_ms};
 use egui::RichText;
 use egui_plot::{Legend, Plot};
+use std::time::Duration;
+
+/// How soon a frame follows a new figure, and how often the panel looks while computing.
+const FRAME_SOON: Duration = Duration::from_millis(15);
+const POLL: Duration = Duration::from_millis(100);
 
 #[derive(Default)]
 pub struct LivePanel;
@@ -36,7 +41,8 @@ impl LivePanel {
         };
         let runner = session.live.get_or_insert_with(|| {
             let ctx = ui.ctx().clone();
-            LiveRunner::new(None, move || ctx.request_repaint())
+            // A frame soon rather than at once: points arrive in bursts and one frame shows several.
+            LiveRunner::new(None, move || ctx.request_repaint_after(FRAME_SOON))
         });
         ui.horizontal_wrapped(|ui| {
             ui.heading("Impact force");
@@ -79,12 +85,11 @@ impl LivePanel {
             }
             (Some(_), false, _) => "up to date".to_string(),
         };
-        ui.horizontal(|ui| {
-            if computing {
-                ui.spinner();
-            }
-            ui.label(RichText::new(status).small());
-        });
+        if computing {
+            // Polls the figures even if a wake-up from the worker was missed.
+            ui.ctx().request_repaint_after(POLL);
+        }
+        ui.label(RichText::new(status).small());
         if let Some(shown) = &shown {
             Self::readout_ui(ui, shown);
         }

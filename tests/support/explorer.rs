@@ -4,8 +4,22 @@ use egui_kittest::Harness;
 use std::time::{Duration, Instant};
 use wheelflat::app::WheelflatApp;
 
-/// The explorer at its default size, dialogs off; with `wgpu`, rendered on the software adapter.
+/// The explorer at its default size, dialogs off, the live impact force off (its runs would compete
+/// with the work under test; tests/explorer_live.rs tests it); with `wgpu`, rendered on the software
+/// adapter.
 pub fn explorer(wgpu: bool) -> Harness<'static, WheelflatApp> {
+    let mut harness = explorer_live(wgpu);
+    let session = &mut harness.state_mut().session;
+    session.settings.live = false;
+    if let Some(live) = &session.live {
+        live.stop();
+    }
+    harness.run();
+    harness
+}
+
+/// [`explorer`] with the live impact force on, as the explorer starts.
+pub fn explorer_live(wgpu: bool) -> Harness<'static, WheelflatApp> {
     let builder = Harness::builder().with_size([1400.0, 900.0]);
     let builder = if wgpu { builder.wgpu() } else { builder };
     let mut harness = builder.build_eframe(|cc| WheelflatApp::new(cc));
