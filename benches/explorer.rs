@@ -12,7 +12,7 @@ fn explorer_benches(c: &mut Criterion) {
     let mut harness = Harness::builder()
         .with_size([1400.0, 900.0])
         .build_eframe(|cc| WheelflatApp::new(cc));
-    harness.state_mut().session.dialogs = false;
+    quiet(&mut harness);
     harness.run();
     c.bench_function("explorer/ui_update_default_preset", |b| b.iter(|| harness.step()));
 
@@ -57,7 +57,7 @@ fn extreme_parameters(c: &mut Criterion) {
     let mut harness = Harness::builder()
         .with_size([1400.0, 900.0])
         .build_eframe(|cc| WheelflatApp::new(cc));
-    harness.state_mut().session.dialogs = false;
+    quiet(&mut harness);
     let start = FlatParams {
         alpha: 3.0,
         wheel_radius: 1.0,
@@ -81,7 +81,7 @@ fn slider_to_rendered_view(c: &mut Criterion) {
         .with_size([1400.0, 900.0])
         .wgpu()
         .build_eframe(|cc| WheelflatApp::new(cc));
-    harness.state_mut().session.dialogs = false;
+    quiet(&mut harness);
     harness.run();
     let _ = harness.render();
     c.bench_function("explorer/idle_frame_rendered_wgpu", |b| {
@@ -104,6 +104,17 @@ fn slider_to_rendered_view(c: &mut Criterion) {
     });
     let version = harness.state().session.model.mesh_version;
     assert!(version > 2, "the slider reached the mesh ({version})");
+}
+
+/// Dialogs off, and the live impact force off: its runs would take the cores from the frames measured
+/// here (benches/live.rs measures it).
+fn quiet(harness: &mut Harness<'_, WheelflatApp>) {
+    let session = &mut harness.state_mut().session;
+    session.dialogs = false;
+    session.settings.live = false;
+    if let Some(live) = &session.live {
+        live.stop();
+    }
 }
 
 criterion_group!(benches, explorer_benches, extreme_parameters, slider_to_rendered_view);

@@ -152,10 +152,11 @@ impl DynamicsWorkspace {
         self.status = Status::Running;
     }
 
-    /// Sets up and starts the run another tab asks for, on its flat's parameters.
+    /// Sets up and starts the run another tab asks for, on its flat's parameters (moved into the
+    /// feasible domain, or kept, as the sliders do and say).
     fn open(&mut self, ctx: &egui::Context, session: &mut Session, request: &RunRequest) {
-        if request.params != session.params && !session.set_params(request.params) {
-            return;
+        if request.params != session.params {
+            session.set_params(request.params);
         }
         let matched = self.setup.open(request);
         self.start(ctx, session);

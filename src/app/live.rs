@@ -16,7 +16,7 @@ use egui_plot::{Legend, Plot};
 use std::time::Duration;
 
 /// How soon a frame follows a new figure, and how often the panel looks while computing.
-const FRAME_SOON: Duration = Duration::from_millis(15);
+const FRAME_SOON: Duration = Duration::from_millis(5);
 const POLL: Duration = Duration::from_millis(100);
 
 #[derive(Default)]
@@ -74,16 +74,21 @@ impl LivePanel {
             stale: figures.inputs != wanted,
             figures,
         });
-        let status = match (&shown, computing, session.settings.live) {
-            (None, true, _) => "computing…".to_string(),
-            (None, false, _) => "no figures yet: switch live on".to_string(),
-            (Some(s), true, _) if s.stale => "stale: for the earlier flat, computing…".to_string(),
-            (Some(s), false, false) if s.stale => "stale: live updates are off".to_string(),
-            (Some(_), true, _) => {
+        let complete = newest.as_ref().is_some_and(|f| f.complete);
+        let status = match (&shown, computing) {
+            (None, true) => "computing…".to_string(),
+            (None, false) => "no figures yet: switch live on".to_string(),
+            (Some(s), true) if s.stale => "stale: for the earlier flat, computing…".to_string(),
+            (Some(_), true) => {
                 let done: usize = newest.as_ref().map_or(0, |f| f.curves.iter().map(Vec::len).sum());
-                format!("computing the curves: {done}/{} points", 3 * wanted.curve_kmh.len())
+                format!(
+                    "computing the curves: {done}/{} points",
+                    Curve::ALL.len() * wanted.curve_kmh.len()
+                )
             }
-            (Some(_), false, _) => "up to date".to_string(),
+            (Some(s), false) if s.stale => "stale: live updates are off".to_string(),
+            (Some(_), false) if !complete => "live updates are off: the curves are incomplete".to_string(),
+            (Some(_), false) => "up to date".to_string(),
         };
         if computing {
             // Polls the figures even if a wake-up from the worker was missed.

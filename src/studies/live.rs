@@ -181,7 +181,24 @@ pub fn compute(figures: &Mutex<LiveFigures>, threads: Option<usize>, control: &C
     let Some(readout) = readout(&inputs, control) else {
         return;
     };
-    lock(figures).readout = Some(readout);
+    // The readout's run is the flat's curve point at its speed, when the curve has that speed.
+    let reused = match &readout {
+        Ok(r) => inputs.curve_kmh.iter().position(|&v| v == r.speed_kmh).map(|i| {
+            let point = CurvePoint {
+                speed_kmh: r.speed_kmh,
+                outcome: Ok((r.summary.p1, r.summary.static_load)),
+            };
+            (i, point)
+        }),
+        Err(_) => None,
+    };
+    {
+        let mut f = lock(figures);
+        f.readout = Some(readout);
+        if let Some((_, point)) = &reused {
+            f.curves[0].push(point.clone());
+        }
+    }
     changed();
     let study = match inputs.curve_study() {
         Ok(study) => study,
@@ -196,7 +213,8 @@ pub fn compute(figures: &Mutex<LiveFigures>, threads: Option<usize>, control: &C
     };
     let n = inputs.curve_kmh.len();
     for c in 0..Curve::ALL.len() {
-        let indices: Vec<usize> = (c * n..(c + 1) * n).collect();
+        let skip = if c == 0 { reused.as_ref().map(|(i, _)| *i) } else { None };
+        let indices: Vec<usize> = (0..n).filter(|&i| Some(i) != skip).map(|i| c * n + i).collect();
         let ran = run_points(&study, &indices, threads, control, &Progress::default(), |point| {
             let outcome = point
                 .outcome
@@ -440,18 +458,23 @@ mod tests {
         });
         let f = figures.into_inner().unwrap();
         assert!(f.complete);
-        // The readout, every point, and the end.
-        assert_eq!(calls.load(Ordering::SeqCst), 1 + 9 + 1);
+        // The readout (with the flat's 120 km/h point), the other points, and the end.
+        assert_eq!(calls.load(Ordering::SeqCst), 1 + 8 + 1);
         let readout = f.readout.unwrap().unwrap();
         for curve in &f.curves {
             let speeds: Vec<f64> = curve.iter().map(|p| p.speed_kmh).collect();
             assert_eq!(speeds, [60.0, 120.0, 180.0]);
         }
-        // The flat's 120 km/h point is the readout's run.
-        assert_eq!(
-            f.curves[0][1].outcome,
-            Ok((readout.summary.p1, readout.summary.static_load))
-        );
+        // The flat's points are the engine's runs of the flat, the one taken from the readout too.
+        let base = quick().base();
+        for p in &f.curves[0] {
+            let speed = Value::Number(p.speed_kmh);
+            let (_, run) =
+                super::super::runner::evaluate(&base, &[(Variable::SpeedKmh, &speed)], &Control::default()).unwrap();
+            let run = run.unwrap();
+            assert_eq!(p.outcome, Ok((run.p1, run.static_load)), "at {} km/h", p.speed_kmh);
+        }
+        assert_eq!(f.curves[0][1].outcome.as_ref().unwrap().0, readout.summary.p1);
         // The references are other flats: other forces.
         let p1 = |c: usize| f.curves[c][1].outcome.clone().unwrap().0;
         assert_ne!(p1(0), p1(1));
