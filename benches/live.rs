@@ -60,7 +60,7 @@ fn live_benches(c: &mut Criterion) {
     let mut after_step = |runner: &mut LiveRunner, done: &dyn Fn(&LiveFigures) -> bool| {
         step += 1;
         let mut next = inputs.clone();
-        next.params.depth = if step % 2 == 0 { 0.6e-3 } else { 0.65e-3 };
+        next.params.depth = if step.is_multiple_of(2) { 0.6e-3 } else { 0.65e-3 };
         runner.start(next);
         while !runner.figures().is_some_and(|f| done(&f)) {
             std::thread::sleep(Duration::from_micros(200));

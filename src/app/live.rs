@@ -162,6 +162,7 @@ fn force_plot(ui: &mut egui::Ui, r: &Readout) {
     let response = Plot::new("impact force history")
         .height(110.0)
         .x_axis_label(figure.x_label.clone())
+        .y_axis_label("kN")
         .include_y(0.0)
         .show(ui, |plot_ui| plotting::draw(plot_ui, &figure));
     let plot = &response.response;

@@ -170,8 +170,11 @@ impl Setup {
         self.speed_kmh = request.speed_kmh;
         self.flat = request.flat;
         self.mode = request.setup.mode;
-        self.lateral_mm = m_to_mm(request.setup.lateral_offset);
-        self.run_setup() == request.setup
+        // Through mm and back only when it moved: the field keeps its typed value.
+        if mm_to_m(self.lateral_mm) != request.setup.lateral_offset {
+            self.lateral_mm = m_to_mm(request.setup.lateral_offset);
+        }
+        self.simulation() == request.setup.sim
     }
 
     /// The run's parameters: the defaults with this setup's choices.
@@ -404,4 +407,53 @@ fn combo<T: PartialEq + Copy>(ui: &mut egui::Ui, id: &str, value: &mut T, option
             }
         })
         .response
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::{TrackParams, VehicleKind};
+
+    fn request(sim: Simulation) -> RunRequest {
+        RunRequest {
+            setup: RunSetup {
+                sim,
+                mode: InputMode::Trajectory,
+                lateral_offset: 0.0,
+            },
+            speed_kmh: 160.0,
+            params: FlatParams::default(),
+            flat: FlatChoice::Model("haversine"),
+        }
+    }
+
+    #[test]
+    fn a_request_sets_up_its_run() {
+        let mut setup = Setup::default();
+        let mut sim = Simulation::default();
+        sim.vehicle.kind = VehicleKind::SingleWheelset;
+        sim.track = TrackParams {
+            length: 30.0,
+            modes: 100,
+            ..TrackParams::ballasted()
+        };
+        sim.solver.dt = 1e-5;
+        sim.run.impact_at = ImpactPosition::Fraction { fraction: 0.3 };
+        let asked = request(sim);
+        assert!(setup.open(&asked));
+        assert_eq!(setup.run_setup(), asked.setup);
+        assert_eq!(setup.track, TrackChoice::Ballasted);
+        assert_eq!((setup.speed_kmh, setup.flat), (160.0, FlatChoice::Model("haversine")));
+        // Back to the session's dynamics, as a study's point asks.
+        assert!(setup.open(&request(Simulation::default())));
+        assert_eq!(setup.simulation(), Simulation::default());
+        assert_eq!(setup.track, TrackChoice::Preset);
+    }
+
+    #[test]
+    fn a_vehicle_the_set_up_cannot_make_is_reported() {
+        let mut sim = Simulation::default();
+        sim.vehicle.wheel_radius = 0.5;
+        assert!(!Setup::default().open(&request(sim)));
+    }
 }
