@@ -78,8 +78,7 @@ fn a_slider_step_changes_the_readout() {
         before.contains("× static load") && before.contains("at 200 km/h"),
         "{before}"
     );
-    // The wear stage, beside the parameters' own.
-    assert_eq!(h.query_all_by_label_contains("Stage I: ").count(), 2);
+    assert!(h.query_by_label("wear stage I").is_some());
     set_depth_mm(&mut h, 0.9);
     // The figures of 0.6 mm stay on screen, marked stale, until those of 0.9 mm arrive.
     step_until(&mut h, "new readout", |h| {

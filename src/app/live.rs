@@ -121,7 +121,8 @@ impl LivePanel {
                     ui.vertical(|ui| {
                         ui.set_max_width(260.0);
                         ui.label(weak(readout_text(r)).strong());
-                        ui.label(weak(format!("Stage {}: {}", r.stage.numeral(), r.stage.explanation())));
+                        ui.label(weak(format!("wear stage {}", r.stage.numeral())))
+                            .on_hover_text(r.stage.explanation());
                         ui.label(weak(format!("contact loss {:.3} ms", s_to_ms(r.summary.contact_loss))));
                     });
                     force_plot(ui, r);
