@@ -203,11 +203,13 @@ pub fn compute(figures: &Mutex<LiveFigures>, threads: Option<usize>, control: &C
     let study = match inputs.curve_study() {
         Ok(study) => study,
         Err(e) => {
-            // Without curves (no speeds) the readout is all there is.
-            if !inputs.curve_kmh.is_empty() {
-                eprintln!("live curves: {e}");
-            }
-            lock(figures).complete = true;
+            let mut f = lock(figures);
+            f.curves[0].push(CurvePoint {
+                speed_kmh: f64::NAN,
+                outcome: Err(e.to_string()),
+            });
+            f.complete = true;
+            drop(f);
             return changed();
         }
     };
