@@ -3,7 +3,7 @@
 //! of the flat on 2 cores (target < 300 ms), and the readout's first value after a parameter step
 //! that supersedes a running computation (target < 50 ms).
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use std::time::Duration;
 use wheelflat::dynamics::{Control, InputMode};
@@ -36,24 +36,21 @@ fn live_benches(c: &mut Criterion) {
     let flat_curve: Vec<usize> = (0..inputs.curve_kmh.len()).collect();
     group.sample_size(10);
     group.measurement_time(Duration::from_secs(20));
-    group.bench_function("curve_20_points_2_threads", |b| {
-        b.iter(|| {
-            let mut n = 0;
-            run_points(
-                &study,
-                &flat_curve,
-                Some(2),
-                &Control::default(),
-                &Progress::default(),
-                |_| {
+    // On one thread too: the curve's whole cost, which two cores at best halve.
+    for threads in [1, 2] {
+        group.bench_function(BenchmarkId::new("curve_20_points_threads", threads), |b| {
+            b.iter(|| {
+                let mut n = 0;
+                let (control, progress) = (Control::default(), Progress::default());
+                run_points(&study, &flat_curve, Some(threads), &control, &progress, |_| {
                     n += 1;
                     Ok(())
-                },
-            )
-            .unwrap();
-            black_box(n)
-        })
-    });
+                })
+                .unwrap();
+                black_box(n)
+            })
+        });
+    }
     // Alternating depths, each start cancelling the computation before it (busy with its curves).
     let mut runner = LiveRunner::new(None, || {});
     let mut step = 0usize;
