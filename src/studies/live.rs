@@ -215,6 +215,14 @@ pub fn compute(figures: &Mutex<LiveFigures>, threads: Option<usize>, control: &C
     };
     let n = inputs.curve_kmh.len();
     for c in 0..Curve::ALL.len() {
+        // A new flat is its own Stage-I reference: the same runs.
+        if Curve::ALL[c] == Curve::StageI && (inputs.params.beta, inputs.params.gamma) == (1.0, 0.0) {
+            let mut f = lock(figures);
+            f.curves[c] = f.curves[0].clone();
+            drop(f);
+            changed();
+            continue;
+        }
         let skip = if c == 0 { reused.as_ref().map(|(i, _)| *i) } else { None };
         let indices: Vec<usize> = (0..n).filter(|&i| Some(i) != skip).map(|i| c * n + i).collect();
         let ran = run_points(&study, &indices, threads, control, &Progress::default(), |point| {
@@ -481,6 +489,27 @@ mod tests {
         let p1 = |c: usize| f.curves[c][1].outcome.clone().unwrap().0;
         assert_ne!(p1(0), p1(1));
         assert_ne!(p1(0), p1(2));
+    }
+
+    #[test]
+    fn a_new_flat_is_its_own_stage_i_reference() {
+        let inputs = LiveInputs {
+            params: FlatParams::default(),
+            ..quick()
+        };
+        let figures = Mutex::new(LiveFigures::new(inputs.clone()));
+        compute(&figures, Some(2), &Control::default(), &|| {});
+        let f = figures.into_inner().unwrap();
+        assert!(f.complete);
+        assert_eq!(f.curves[1], f.curves[0]);
+        // As the runner would have computed it.
+        let study = inputs.curve_study().unwrap();
+        let n = inputs.curve_kmh.len();
+        for (k, p) in f.curves[1].iter().enumerate() {
+            let run = study.compute(n + k, &Control::default()).unwrap();
+            let s = run.outcome.unwrap();
+            assert_eq!(p.outcome, Ok((s.p1, s.static_load)));
+        }
     }
 
     #[test]
