@@ -183,13 +183,28 @@ fn curve_figure(figures: Option<&LiveFigures>, faded: Option<&LiveFigures>) -> F
             .collect()
     };
     let mut series = Vec::new();
+    // Lines join neighbouring speeds only: a point still missing leaves a gap, not a straight line.
+    let mut add = |f: &LiveFigures, c: usize, name: &str, color: [u8; 3], kind: SeriesKind, markers: bool| {
+        let points = line(f, c);
+        for run in neighbours(&points, &f.inputs.curve_kmh) {
+            series.push(Series {
+                name: name.into(),
+                points: run,
+                color,
+                kind: kind.clone(),
+            });
+        }
+        if markers {
+            series.push(Series {
+                name: name.into(),
+                points,
+                color,
+                kind: SeriesKind::Points,
+            });
+        }
+    };
     if let Some(old) = faded {
-        series.push(Series {
-            name: "earlier flat".into(),
-            points: line(old, 0),
-            color: SUPERSEDED,
-            kind: SeriesKind::Dashed,
-        });
+        add(old, 0, "earlier flat", SUPERSEDED, SeriesKind::Dashed, false);
     }
     if let Some(f) = figures {
         for (c, curve) in Curve::ALL.iter().enumerate().rev() {
@@ -197,12 +212,7 @@ fn curve_figure(figures: Option<&LiveFigures>, faded: Option<&LiveFigures>) -> F
                 Curve::Flat => (PALETTE[1], SeriesKind::Line),
                 _ => (REFERENCE[c - 1], SeriesKind::Dashed),
             };
-            series.push(Series {
-                name: curve.name().into(),
-                points: line(f, c),
-                color,
-                kind,
-            });
+            add(f, c, curve.name(), color, kind, *curve == Curve::Flat);
         }
     }
     Figure {
@@ -212,6 +222,25 @@ fn curve_figure(figures: Option<&LiveFigures>, faded: Option<&LiveFigures>) -> F
         series,
         invert_y: false,
     }
+}
+
+/// `points` (by speed) cut into runs of neighbouring speeds of `speeds`.
+fn neighbours(points: &[[f64; 2]], speeds: &[f64]) -> Vec<Vec<[f64; 2]>> {
+    let rank = |v: f64| speeds.iter().position(|&s| s == v);
+    let mut runs: Vec<Vec<[f64; 2]>> = Vec::new();
+    for &p in points {
+        match runs.last_mut() {
+            Some(run)
+                if rank(run[run.len() - 1][0])
+                    .zip(rank(p[0]))
+                    .is_some_and(|(a, b)| b == a + 1) =>
+            {
+                run.push(p)
+            }
+            _ => runs.push(vec![p]),
+        }
+    }
+    runs
 }
 
 /// The P1–speed plot; a click returns the run of the flat's curve at the nearest speed.
@@ -248,4 +277,17 @@ fn curve_plot(ui: &mut egui::Ui, figures: Option<&LiveFigures>, faded: Option<&L
         params: f.inputs.params,
         flat: FlatChoice::Current,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::neighbours;
+
+    #[test]
+    fn curves_break_where_a_speed_is_missing() {
+        let speeds = [20.0, 40.0, 60.0, 80.0];
+        let runs = neighbours(&[[20.0, 1.0], [40.0, 2.0], [80.0, 4.0]], &speeds);
+        assert_eq!(runs, vec![vec![[20.0, 1.0], [40.0, 2.0]], vec![[80.0, 4.0]]]);
+        assert!(neighbours(&[], &speeds).is_empty());
+    }
 }
