@@ -20,7 +20,7 @@ fn model_for(track: &TrackParams) -> (Model, Zhai) {
         track,
         200.0 / 3.6,
         0.5 * track.length,
-        sim.contact.hertz.value(sim.vehicle.wheel_radius),
+        sim.contact.hertz.value(sim.vehicle.wheel_radius).unwrap(),
         None,
     );
     model.wheel_radius = sim.vehicle.wheel_radius;

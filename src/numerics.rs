@@ -1,5 +1,5 @@
-//! Root finding and minimisation: Brent and a sampled golden-section minimum for the feasible-domain
-//! search, Nelder–Mead for the model fit of a reconstructed flat.
+//! Root finding and minimisation: Brent's root and minimum, a sampled golden-section minimum for the
+//! feasible-domain search, Nelder–Mead for the model fit of a reconstructed flat.
 
 /// Finds a root of `f` in `[a, b]` where `f(a)` and `f(b)` have opposite signs (or one is zero),
 /// by Brent's method (inverse quadratic interpolation guarded by bisection).
@@ -73,6 +73,72 @@ pub fn brent_root(mut f: impl FnMut(f64) -> f64, a: f64, b: f64, x_tol: f64) -> 
         fb = f(b);
     }
     None
+}
+
+/// Minimum of a unimodal `f` on `[lo, hi]` by Brent's method (parabolic interpolation guarded by golden
+/// sections; Brent, Algorithms for Minimization without Derivatives, 1973, ch. 5), to about `x_tol` in x.
+/// A smooth minimum takes about half the evaluations of golden sections alone. Non-finite values
+/// (a point where `f` is undefined) only make it fall back to golden sections. Returns `(x_min, f_min)`.
+pub fn brent_minimum(mut f: impl FnMut(f64) -> f64, lo: f64, hi: f64, x_tol: f64) -> (f64, f64) {
+    const GOLDEN: f64 = 0.381_966_011_250_105_1;
+    let (mut a, mut b) = (lo.min(hi), lo.max(hi));
+    let mut x = a + GOLDEN * (b - a);
+    let mut fx = f(x);
+    let (mut w, mut fw, mut v, mut fv) = (x, fx, x, fx);
+    // d: the last step; e: the step before it (a parabolic step must be less than half of it).
+    let (mut d, mut e) = (0.0f64, 0.0f64);
+    for _ in 0..200 {
+        let m = 0.5 * (a + b);
+        let tol = f64::EPSILON.sqrt() * x.abs() + x_tol / 3.0;
+        if (x - m).abs() <= 2.0 * tol - 0.5 * (b - a) {
+            break;
+        }
+        let mut parabolic = false;
+        if e.abs() > tol {
+            let r = (x - w) * (fx - fv);
+            let q = (x - v) * (fx - fw);
+            let (mut p, mut q) = ((x - v) * q - (x - w) * r, 2.0 * (q - r));
+            if q > 0.0 {
+                p = -p;
+            } else {
+                q = -q;
+            }
+            if p.abs() < (0.5 * q * e).abs() && p > q * (a - x) && p < q * (b - x) {
+                e = d;
+                d = p / q;
+                if (x + d) - a < 2.0 * tol || b - (x + d) < 2.0 * tol {
+                    d = tol.copysign(m - x);
+                }
+                parabolic = true;
+            }
+        }
+        if !parabolic {
+            e = if x < m { b - x } else { a - x };
+            d = GOLDEN * e;
+        }
+        let u = if d.abs() >= tol { x + d } else { x + tol.copysign(d) };
+        let fu = f(u);
+        if fu <= fx {
+            if u < x {
+                b = x;
+            } else {
+                a = x;
+            }
+            (v, fv, w, fw, x, fx) = (w, fw, x, fx, u, fu);
+        } else {
+            if u < x {
+                a = u;
+            } else {
+                b = u;
+            }
+            if fu <= fw || w == x {
+                (v, fv, w, fw) = (w, fw, u, fu);
+            } else if fu <= fv || v == x || v == w {
+                (v, fv) = (u, fu);
+            }
+        }
+    }
+    (x, fx)
 }
 
 /// Minimum of `f` on `[lo, hi]`: `samples` equally spaced evaluations locate the lowest sample, then a
@@ -227,6 +293,35 @@ pub fn lowpass_zero_phase(signal: &[f64], dt: f64, cutoff_hz: f64) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn brent_minimum_finds_smooth_and_kinked_minima_in_few_evaluations() {
+        let mut calls = 0;
+        let (x, f) = brent_minimum(
+            |x| {
+                calls += 1;
+                (x - 0.3).powi(2) + 1.0
+            },
+            -1.0,
+            2.0,
+            1e-10,
+        );
+        // f is flat at its minimum: x is found to about sqrt(ε)·|x|, f to rounding.
+        assert!((x - 0.3).abs() < 1e-8 && (f - 1.0).abs() < 1e-15, "{x} {f}");
+        // Golden sections alone need ln(3e10)/ln(1.618) = 50 evaluations for this bracket and tolerance.
+        assert!(calls <= 30, "{calls} evaluations");
+        // A kink (no parabola fits) still converges, by golden sections.
+        let (x, _) = brent_minimum(|x: f64| (x - 0.1).abs(), -1.0, 1.0, 1e-10);
+        assert!((x - 0.1).abs() < 1e-9, "{x}");
+        // Undefined values on part of the interval do not stop it.
+        let (x, _) = brent_minimum(
+            |x: f64| if x < -0.5 { f64::INFINITY } else { (x + 0.2).powi(2) },
+            -1.0,
+            1.0,
+            1e-10,
+        );
+        assert!((x + 0.2).abs() < 1e-8, "{x}");
+    }
 
     #[test]
     fn nelder_mead_finds_the_rosenbrock_minimum() {

@@ -49,7 +49,7 @@ fn static_model(sim: &Simulation, lead_x: f64) -> Model {
         &sim.track,
         1.0,
         lead_x,
-        sim.contact.hertz.value(0.46),
+        sim.contact.hertz.value(0.46).unwrap(),
         None,
     );
     m.wheel_radius = 0.46;

@@ -35,7 +35,7 @@ fn number(v: &serde_json::Value, field: &str) -> f64 {
         .unwrap_or_else(|| panic!("{field} missing or not a number in {v}"))
 }
 
-const SUMMARY: [&str; 13] = [
+const SUMMARY: [&str; 15] = [
     "p1_kn",
     "min_force_kn",
     "contact_loss_ms",
@@ -43,6 +43,8 @@ const SUMMARY: [&str; 13] = [
     "p2_kn",
     "p2_jenkins_kn",
     "dip_angle_mrad",
+    "contact_shift_mm",
+    "hertz_g",
     "dt_s",
     "dt_limit_s",
     "simulated_s",

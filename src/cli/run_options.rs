@@ -2,7 +2,7 @@
 //! with the command line's changes, and the flat on the wheel.
 
 use super::{FlatArgs, ShapeArgs};
-use crate::dynamics::params::ImpactPosition;
+use crate::dynamics::params::{HertzCoefficient, ImpactPosition, SectionRule};
 use crate::dynamics::{FlatInput, InputMode, validate};
 use crate::geometry::{FlatParams, FlatSurface};
 use crate::io::preset::{self, Preset};
@@ -51,7 +51,8 @@ pub struct RunOptions {
     #[arg(long, value_name = "FILE")]
     pub surface: Option<PathBuf>,
     /// How the flat enters the contact: the radius deviation of the section under the contact (the
-    /// paper's), or the wheel centre's trajectory over a rigid rail from the geometry.
+    /// paper's), the wheel centre's trajectory over a rigid rail from the geometry, or a normal contact
+    /// spread over strips across the tread, each with its own section's radius deviation.
     #[arg(long, value_enum, default_value_t = Input::RadiusDeviation)]
     pub input: Input,
     /// Where the wheel lands: support, midspan, or a fraction of the span after a support (0 … 1);
@@ -62,14 +63,35 @@ pub struct RunOptions {
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub dt: Option<f64>,
     /// Lateral offset of the section under the contact from the centre section, mm [0].
-    #[arg(long = "section-mm", value_name = "Y", allow_negative_numbers = true)]
+    #[arg(
+        long = "section-mm",
+        value_name = "Y",
+        allow_negative_numbers = true,
+        conflicts_with = "follow_contact"
+    )]
     pub section_mm: Option<f64>,
+    /// The section under the contact point as the contact geometry of the profiles finds it at every
+    /// position over the flat (the contact may jump sideways); default the preset's contact.section.
+    #[arg(long = "follow-contact")]
+    pub follow_contact: bool,
+    /// Hertz coefficient: conical or worn (Zhai's formulas), profiles (from the profiles' curvatures at
+    /// the contact point), or a value in m/N^(2/3); default the preset's contact.hertz.
+    #[arg(long, value_name = "G", value_parser = parse_hertz)]
+    pub hertz: Option<HertzCoefficient>,
+    /// Wheel profile for the options that use the contact geometry: LMA, LMB10, S1002 or a file;
+    /// default the preset's contact.profiles.wheel.
+    #[arg(long, value_name = "NAME|FILE")]
+    pub wheel: Option<String>,
+    /// Rail profile: CHN60, 60E1 or a file; default the preset's contact.profiles.rail.
+    #[arg(long, value_name = "NAME|FILE")]
+    pub rail: Option<String>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum Input {
     RadiusDeviation,
     Trajectory,
+    MultiStrip,
 }
 
 impl From<Input> for InputMode {
@@ -77,6 +99,7 @@ impl From<Input> for InputMode {
         match input {
             Input::RadiusDeviation => InputMode::RadiusDeviation,
             Input::Trajectory => InputMode::Trajectory,
+            Input::MultiStrip => InputMode::MultiStrip,
         }
     }
 }
@@ -130,6 +153,20 @@ fn preset_defaults(cmd: clap::Command) -> clap::Command {
     })
 }
 
+fn parse_hertz(text: &str) -> Result<HertzCoefficient, String> {
+    match text {
+        "conical" => Ok(HertzCoefficient::Conical),
+        "worn" => Ok(HertzCoefficient::Worn),
+        "profiles" => Ok(HertzCoefficient::Profiles),
+        _ => match text.parse::<f64>() {
+            Ok(g) if g.is_finite() && g > 0.0 => Ok(HertzCoefficient::Value { g }),
+            _ => Err(format!(
+                "'{text}' is not conical, worn, profiles or a positive coefficient in m/N^(2/3)"
+            )),
+        },
+    }
+}
+
 fn parse_impact_at(text: &str) -> Result<ImpactPosition, String> {
     match text {
         "support" => Ok(ImpactPosition::Support),
@@ -173,6 +210,18 @@ pub fn resolve(args: &RunArgs) -> anyhow::Result<Resolved> {
     }
     if let Some(at) = o.impact_at {
         sim.run.impact_at = at;
+    }
+    if o.follow_contact {
+        sim.contact.section = SectionRule::ContactPoint;
+    }
+    if let Some(g) = o.hertz {
+        sim.contact.hertz = g;
+    }
+    if let Some(wheel) = &o.wheel {
+        sim.contact.profiles.wheel = wheel.clone();
+    }
+    if let Some(rail) = &o.rail {
+        sim.contact.profiles.rail = rail.clone();
     }
     validate::simulation(&sim)?;
     let params = flat_params(&base.params(), args);

@@ -125,6 +125,11 @@ fn text_report(r: &Report<'_>, out: &mut dyn Write) -> std::io::Result<()> {
     writeln!(out, "dip angle 2α  {:8.2} mrad", f.dip_angle_mrad)?;
     writeln!(
         out,
+        "contact       G = {:.3e} m/N^(2/3), section moves up to {:.2} mm over the flat",
+        f.hertz_g, f.contact_shift_mm
+    )?;
+    writeln!(
+        out,
         "model         {} DOFs, {} steps of {:.3e} s (limit {:.3e} s), {:.3} s simulated in {:.2} s",
         f.dofs, f.steps, f.dt_s, f.dt_limit_s, f.simulated_s, f.wall_s
     )?;

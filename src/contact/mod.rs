@@ -30,6 +30,7 @@ pub mod conicity;
 pub mod format;
 pub mod hertz;
 pub mod jump;
+pub mod lateral;
 pub mod placement;
 pub mod profile;
 pub mod search;

@@ -3,7 +3,7 @@
 //! With yaw 0 every contact lies in the vertical plane through the axle, where the wheel's surface is
 //! its profile turned by the roll φ. For a pose (y, φ, axle height h) the vertical gap between wheel and
 //! rail, as a function of the wheel's local y, is scanned on a coarse grid and its local minima refined by
-//! golden-section search; the lowest minimum of each side is where that wheel touches when the wheelset
+//! Brent's method; the lowest minimum of each side is where that wheel touches when the wheelset
 //! is lowered. The roll is iterated (secant) until both sides' minimum gaps agree, so both wheels touch.
 //! A further local minimum whose gap is within [`SearchOptions::two_point_gap`] of the lowest one is a
 //! second contact point (tread and flange touching at once).
@@ -123,8 +123,13 @@ impl<T: Tread> SideGeometry<'_, T> {
     /// The wheel point at local y in the side frame (u, Z), and the gap Z − Z_rail(u).
     #[inline]
     fn point(&self, pose: &Pose, y: f64) -> (f64, f64, f64) {
+        self.point_at_height(pose, y, self.tread.z(y))
+    }
+
+    /// As [`Self::point`], with the tread's z at y given.
+    #[inline]
+    fn point_at_height(&self, pose: &Pose, y: f64, z: f64) -> (f64, f64, f64) {
         let s = self.side.sign();
-        let z = self.tread.z(y);
         let (wy, wz) = (s * (self.offset + y), -(self.radius + z));
         let big_y = pose.lateral + wy * pose.cos - wz * pose.sin;
         let big_z = pose.height + wy * pose.sin + wz * pose.cos;
@@ -139,16 +144,41 @@ impl<T: Tread> SideGeometry<'_, T> {
         (u, big_z, gap)
     }
 
+    /// Whether the wheel point at local y is surely beyond the rail's ends, told without the tread: z
+    /// moves the point sideways by at most |z·sin φ| ≤ Z_REACH·|sin φ|.
+    #[inline]
+    fn beside_rail(&self, pose: &Pose, y: f64) -> bool {
+        let s = self.side.sign();
+        let (lo, hi) = self.track.placed.range();
+        let u_flat = s * (pose.lateral + s * (self.offset + y) * pose.cos + self.radius * pose.sin);
+        let reach = Z_REACH * pose.sin.abs();
+        u_flat < lo - reach || u_flat > hi + reach
+    }
+
+    /// The gap alone (infinite beside the rail).
     #[inline]
     fn gap(&self, pose: &Pose, y: f64) -> f64 {
+        if self.beside_rail(pose, y) {
+            return f64::INFINITY;
+        }
         self.point(pose, y).2
+    }
+
+    /// The coarse scan's grid over the wheel profile, with the tread's z there (the same in every pose).
+    fn scan(&self, options: &SearchOptions) -> Scan {
+        let (a, b) = self.tread.range();
+        let a = a + options.back_margin;
+        let n = (((b - a) / options.scan_step).ceil() as usize).max(2);
+        let h = (b - a) / n as f64;
+        let z = (0..=n).map(|i| self.tread.z(a + h * i as f64)).collect();
+        Scan { start: a, step: h, z }
     }
 
     /// The contact candidates, the touching one first: the refined local minima of the gap, lowest
     /// first, unless `keep` holds a point whose gap is within its tolerance of the lowest: then that
     /// point touches (the search cannot tell it from the minimum).
-    fn candidates(&self, pose: &Pose, options: &SearchOptions, keep: Option<Keep>) -> Vec<(f64, f64)> {
-        let mut found = self.minima(pose, options);
+    fn candidates(&self, pose: &Pose, scan: &Scan, keep: Option<Keep>) -> Vec<(f64, f64)> {
+        let mut found = self.minima(pose, scan);
         if let (Some(keep), Some(&(_, lowest))) = (keep, found.first()) {
             let g = self.gap(pose, keep.wheel_y);
             if g - lowest <= keep.tolerance {
@@ -166,7 +196,7 @@ impl<T: Tread> SideGeometry<'_, T> {
         let mut found: Candidates = prev
             .iter()
             .filter(|p| keep.is_none_or(|k| p.0 != k.wheel_y))
-            .map(|&(y, _)| golden(|y| self.gap(pose, y), (y - h).max(a), (y + h).min(b)))
+            .map(|&(y, _)| refine(|y| self.gap(pose, y), (y - h).max(a), (y + h).min(b)))
             .collect();
         found.sort_by(|p, q| p.1.total_cmp(&q.1));
         if let (Some(keep), Some(&(_, lowest))) = (keep, found.first()) {
@@ -179,13 +209,18 @@ impl<T: Tread> SideGeometry<'_, T> {
     }
 
     /// Local minima of the gap over the wheel profile, lowest first, refined.
-    fn minima(&self, pose: &Pose, options: &SearchOptions) -> Vec<(f64, f64)> {
-        let (a, b) = self.tread.range();
-        let a = a + options.back_margin;
-        let n = (((b - a) / options.scan_step).ceil() as usize).max(2);
-        let h = (b - a) / n as f64;
-        let at = |i: usize| a + h * i as f64;
-        let g: Vec<f64> = (0..=n).map(|i| self.gap(pose, at(i))).collect();
+    fn minima(&self, pose: &Pose, scan: &Scan) -> Vec<(f64, f64)> {
+        let n = scan.z.len() - 1;
+        let at = |i: usize| scan.start + scan.step * i as f64;
+        let g: Vec<f64> = (0..=n)
+            .map(|i| {
+                if self.beside_rail(pose, at(i)) {
+                    f64::INFINITY
+                } else {
+                    self.point_at_height(pose, at(i), scan.z[i]).2
+                }
+            })
+            .collect();
         let mut lows: Vec<usize> = (0..=n)
             .filter(|&i| (i == 0 || g[i] <= g[i - 1]) && (i == n || g[i] < g[i + 1]))
             .collect();
@@ -196,7 +231,7 @@ impl<T: Tread> SideGeometry<'_, T> {
             .into_iter()
             .map(|i| {
                 let (lo, hi) = (at(i.saturating_sub(1)), at((i + 1).min(n)));
-                golden(|y| self.gap(pose, y), lo, hi)
+                refine(|y| self.gap(pose, y), lo, hi)
             })
             .collect();
         found.sort_by(|p, q| p.1.total_cmp(&q.1));
@@ -228,6 +263,17 @@ impl<T: Tread> SideGeometry<'_, T> {
     }
 }
 
+/// The coarse scan's points over one wheel's profile.
+struct Scan {
+    start: f64,
+    step: f64,
+    /// The tread's z at each point.
+    z: Vec<f64>,
+}
+
+/// No wheel profile reaches further than this from its nominal circle, m (a flange is about 30 mm high).
+const Z_REACH: f64 = 0.1;
+
 /// Local minima of the coarse scan refined per side, lowest first.
 const REFINED_MINIMA: usize = 3;
 
@@ -241,26 +287,9 @@ pub struct Keep {
     pub tolerance: f64,
 }
 
-/// Minimum of a unimodal f on [lo, hi] by golden-section search, to 1e-10 m.
-fn golden(f: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> (f64, f64) {
-    const INV_PHI: f64 = 0.618_033_988_749_894_9;
-    let mut x1 = hi - INV_PHI * (hi - lo);
-    let mut x2 = lo + INV_PHI * (hi - lo);
-    let (mut f1, mut f2) = (f(x1), f(x2));
-    while hi - lo > 1e-10 {
-        if f1 <= f2 {
-            hi = x2;
-            (x2, f2) = (x1, f1);
-            x1 = hi - INV_PHI * (hi - lo);
-            f1 = f(x1);
-        } else {
-            lo = x1;
-            (x1, f1) = (x2, f2);
-            x2 = lo + INV_PHI * (hi - lo);
-            f2 = f(x2);
-        }
-    }
-    if f1 <= f2 { (x1, f1) } else { (x2, f2) }
+/// Minimum of the gap between two scan points, to 1e-10 m in y.
+fn refine(f: impl Fn(f64) -> f64, lo: f64, hi: f64) -> (f64, f64) {
+    crate::numerics::brent_minimum(f, lo, hi, 1e-10)
 }
 
 /// One contact point.
@@ -342,6 +371,22 @@ pub fn wheel_outline(
         .collect()
 }
 
+/// The right wheel's point at local wheel y with the wheelset held in the pose `contact` found: the
+/// contact it would make there (rail point, curvatures), with `gap_above_minimum` its vertical gap to the
+/// rail in that pose (0 at the contact point, ≥ 0 elsewhere).
+pub fn right_point_in_pose(wheelset: &Wheelset, track: &Track, contact: &WheelsetContact, y: f64) -> Contact {
+    let geometry = SideGeometry {
+        side: Side::Right,
+        tread: &wheelset.right,
+        offset: wheelset.right_offset,
+        radius: wheelset.options.radius,
+        track,
+    };
+    let pose = Pose::new(contact.lateral, contact.roll, contact.axle_height);
+    let gap = geometry.gap(&pose, y);
+    geometry.contact(&pose, y, gap)
+}
+
 /// Contact candidates of one side, (local wheel y, gap), the touching one first.
 type Candidates = Vec<(f64, f64)>;
 
@@ -385,9 +430,10 @@ pub fn solve_with_right<T: Tread>(
         },
     );
     let lateral_mm = crate::units::m_to_mm(lateral);
+    let scans = (sides.0.scan(options), sides.1.scan(options));
     let lowest = |pose: &Pose| -> Result<(Candidates, Candidates), ContactError> {
-        let r = sides.0.candidates(pose, options, keep_right);
-        let l = sides.1.minima(pose, options);
+        let r = sides.0.candidates(pose, &scans.0, keep_right);
+        let l = sides.1.minima(pose, &scans.1);
         let no = |side: Side| ContactError::NoContact {
             side: side.name(),
             lateral_mm,
@@ -466,16 +512,4 @@ pub fn solve_with_right<T: Tread>(
         right_second: second(&m.0, &right_at),
         left_second: second(&m.1, &left_at),
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn golden_finds_the_vertex_of_a_parabola() {
-        let (x, f) = golden(|x| (x - 0.3).powi(2) + 1.0, -1.0, 2.0);
-        // f is flat at its minimum: x is found to about sqrt(ε).
-        assert!((x - 0.3).abs() < 1e-7 && (f - 1.0).abs() < 1e-14, "{x} {f}");
-    }
 }

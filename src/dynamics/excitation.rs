@@ -1,18 +1,28 @@
 //! The flat's input to the contact: e(s) ≥ 0, how far the wheel's contact surface is lifted off the
 //! rail when the tread point s (m from the flat centre, growing as the wheel rolls) is at the bottom.
 //!
-//! Two modes (both from the same [`FlatGeometry`]):
-//! - **radius deviation** (the paper's): e(s) = Δr at the tread point under the wheel centre. The
-//!   contact is assumed to stay under the centre; a sharp new-flat edge is then felt as a step in
-//!   slope at the wrong place, and where the flat is shorter than the wheel can follow the contact point
-//!   would in reality be at a corner.
+//! Three modes (all from the same [`FlatGeometry`]):
+//! - **radius deviation** (the paper's): e(s) = Δr at the tread point under the wheel centre, on one
+//!   lateral section. The contact is assumed to stay under the centre; a sharp new-flat edge is then felt
+//!   as a step in slope at the wrong place, and where the flat is shorter than the wheel can follow the
+//!   contact point would in reality be at a corner.
 //! - **trajectory**: e(s) = the drop of the wheel centre when the profile, rotated by s/R, rests on a
 //!   rigid flat rail: R − max over tread points σ of ρ(σ)·cos((σ − s)/R), ρ = R − Δr. The wheel then
 //!   pivots on the flat's corners as a rigid wheel does. Both agree where the flat's curvature is below
 //!   the wheel's (a worn flat) and differ at sharp edges; e_trajectory ≤ e_radius everywhere.
+//! - **multi-strip**: the normal contact spread over strips across the tread ([`Strips`]), each with the
+//!   radius deviation of its own section: the flat's shape across its width enters the force, not only
+//!   one section's depth.
+//!
+//! The section the first two modes use is fixed, or the one under the contact point, which then moves with
+//! the flat as the contact geometry of the profiles finds it ([`SectionRule::ContactPoint`]).
 
+use super::DynamicsError;
+use super::params::SectionRule;
+use crate::contact::lateral::Clearance;
 use crate::geometry::FlatGeometry;
 use crate::geometry::baselines::{Baseline, Quantity};
+use crate::units::m_to_mm;
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
@@ -22,6 +32,24 @@ pub enum InputMode {
     #[default]
     RadiusDeviation,
     Trajectory,
+    MultiStrip,
+}
+
+impl InputMode {
+    pub const ALL: [InputMode; 3] = [InputMode::RadiusDeviation, InputMode::Trajectory, InputMode::MultiStrip];
+
+    /// The name used on the command line, in presets and in study files.
+    pub fn name(self) -> &'static str {
+        match self {
+            InputMode::RadiusDeviation => "radius-deviation",
+            InputMode::Trajectory => "trajectory",
+            InputMode::MultiStrip => "multi-strip",
+        }
+    }
+
+    pub fn by_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|m| m.name() == name)
+    }
 }
 
 #[derive(Clone)]
@@ -38,7 +66,7 @@ pub enum FlatSource {
 pub struct FlatInput {
     pub source: FlatSource,
     pub mode: InputMode,
-    /// Lateral position of the section under the contact, m (0: the centre section).
+    /// Lateral position of the section under the contact, m (0: the centre section), for a fixed section.
     pub lateral_offset: f64,
 }
 
@@ -52,10 +80,102 @@ impl FlatInput {
     }
 }
 
+/// The flat wheel's tread across its width, from the contact geometry of the profiles: for a section that
+/// follows the contact point, a Hertz coefficient that follows it, and the strips.
+pub struct Across<'a> {
+    pub clearance: &'a Clearance,
+    pub section: SectionRule,
+    /// Accuracy of the contact search, m (what moves the contact point).
+    pub tolerance: f64,
+    /// The flat wheel's G follows the contact point (from the profiles' curvatures there).
+    pub follow_hertz: bool,
+    /// The strips of the multi-strip mode: their clearance and stiffness per strip (N/m).
+    pub strips: Option<(&'a Clearance, f64)>,
+}
+
 /// Sampling step of the input table, m: far below the distance rolled in one time step at any speed of
 /// interest (0.55 mm at 100 km/h and 2e-5 s); the linear interpolation error on the wheel's own curvature
 /// is step²/(8R) ≈ 1 nm.
 const STEP: f64 = 5e-5;
+
+/// The normal contact spread over strips across the tread: strip j at local wheel y_j, with the gap g_j to
+/// the rail without the flat and the flat's opening e_j(s) of its own section, carries a line load
+/// k·max(δ − g_j − e_j, 0). Linear strips over a gap g = B·y² add up to Hertz's law P ∝ δ^{3/2} of a
+/// contact with that lateral curvature; k is set so that the static wheel load compresses the strips as
+/// much as it compresses the Hertz contact. Where the profiles' gap is not quadratic, or the flat opens
+/// part of the width, the law departs from Hertz's.
+#[derive(Debug, Clone)]
+pub struct Strips {
+    /// Gap of each strip without the flat, m.
+    pub gap: Vec<f64>,
+    /// Stiffness of one strip, N/m.
+    pub stiffness: f64,
+    /// Strips `first_open..first_open + open` can be opened by the flat; their openings at each table
+    /// sample, sample-major.
+    first_open: usize,
+    open: usize,
+    openings: Vec<f64>,
+}
+
+impl Strips {
+    /// Total force at approach δ with the strips' clearances `c` (gap + opening), N, and its slope dP/dδ.
+    #[inline]
+    fn law(&self, delta: f64, clearance: impl Iterator<Item = f64>) -> (f64, f64) {
+        let (mut sum, mut active) = (0.0, 0.0);
+        for c in clearance {
+            let d = delta - c;
+            if d > 0.0 {
+                sum += d;
+                active += 1.0;
+            }
+        }
+        (self.stiffness * sum, self.stiffness * active)
+    }
+
+    /// Clearance of every strip at table sample `i` + fraction `f` (None: outside the table, no opening).
+    fn clearances(&self, at: Option<(usize, f64)>) -> impl Iterator<Item = f64> + '_ {
+        let (lo, hi) = (self.first_open, self.first_open + self.open);
+        self.gap.iter().enumerate().map(move |(j, &g)| match at {
+            Some((i, f)) if (lo..hi).contains(&j) => {
+                let k = j - lo;
+                let (a, b) = (self.openings[i * self.open + k], self.openings[(i + 1) * self.open + k]);
+                g + a * (1.0 - f) + b * f
+            }
+            _ => g,
+        })
+    }
+
+    /// The force when the strips are in series with a linear flexibility `c` (m/N): the P that solves
+    /// P = S(δ − c·P). S is increasing, convex and piecewise linear, so Newton's method from P = S(δ)
+    /// falls monotonically onto the root, exactly once the active strips stop changing.
+    fn force_in_series(&self, delta: f64, c: f64, at: Option<(usize, f64)>) -> f64 {
+        let (mut p, _) = self.law(delta, self.clearances(at));
+        for _ in 0..12 {
+            let (s, slope) = self.law(delta - c * p, self.clearances(at));
+            let next = p - (p - s) / (1.0 + c * slope);
+            let done = (next - p).abs() <= 1e-9 * next.abs();
+            p = next.max(0.0);
+            if done {
+                break;
+            }
+        }
+        p
+    }
+
+    /// Approach under the force `p` with no opening, m, and the tangent stiffness there, N/m.
+    fn compression(&self, p: f64) -> (f64, f64) {
+        let (mut lo, mut hi) = (0.0, 1e-2);
+        for _ in 0..100 {
+            let mid = 0.5 * (lo + hi);
+            if self.law(mid, self.gap.iter().copied()).0 < p {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        (hi, self.law(hi, self.gap.iter().copied()).1)
+    }
+}
 
 /// e(s) tabulated on a uniform grid; zero outside it.
 #[derive(Debug, Clone)]
@@ -67,27 +187,41 @@ pub struct Excitation {
     pub half_length: f64,
     /// Total equivalent dip angle 2α of the geometric trajectory (rad): its largest slope change.
     pub dip_angle: f64,
+    /// Local wheel y of the contact point at each sample, m, when the section follows it.
+    sections: Option<Vec<f64>>,
+    /// The section the contact rolls on outside the flat (or always, for a fixed section), m.
+    pub nominal_section: f64,
+    /// Hertz coefficient at each sample, when it follows the contact point, m/N^(2/3).
+    hertz: Option<Vec<f64>>,
+    pub strips: Option<Strips>,
 }
+
+/// The flat's opening at tread coordinate s and local wheel y, m, and the half-width outside which it is 0.
+type Opening<'a> = (Box<dyn Fn(f64, f64) -> f64 + 'a>, f64);
 
 impl Excitation {
     /// The table for `input` on a wheel of radius `wheel_radius` (used for the trajectory of models
-    /// that do not carry one). `None` for a smooth wheel.
-    pub fn new(input: &FlatInput, wheel_radius: f64) -> Option<Self> {
-        let y = input.lateral_offset;
-        let (half, radius, deviation): (f64, f64, Box<dyn Fn(f64) -> f64 + '_>) = match &input.source {
-            FlatSource::None => return None,
+    /// that do not carry one), with the tread across its width when the run uses the profiles. `None` for
+    /// a smooth wheel.
+    pub fn new(input: &FlatInput, wheel_radius: f64, across: Option<&Across>) -> Result<Option<Self>, DynamicsError> {
+        let (half, radius, (opening, half_width)): (f64, f64, Opening) = match &input.source {
+            FlatSource::None => return Ok(None),
             FlatSource::Geometry(g) => {
                 let r = g.wheel_radius();
                 (
                     g.half_length(),
                     r,
-                    Box::new(move |s: f64| g.deviation(r * (s / r).sin(), y).max(0.0)),
+                    (
+                        Box::new(move |s: f64, y: f64| g.deviation(r * (s / r).sin(), y).max(0.0)),
+                        g.half_width(),
+                    ),
                 )
             }
+            // A Table 1 model has no width: every section has its depth.
             FlatSource::Baseline(b) => (
                 0.5 * b.length(),
                 wheel_radius,
-                Box::new(move |s: f64| b.value(s).max(0.0)),
+                (Box::new(move |s: f64, _| b.value(s).max(0.0)), f64::INFINITY),
             ),
         };
         let is_trajectory_model =
@@ -95,49 +229,187 @@ impl Excitation {
         let n = ((2.0 * half) / STEP).ceil() as usize + 1;
         let start = -half;
         let s_at = |i: usize| start + i as f64 * STEP;
-        let radial: Vec<f64> = (0..n).map(|i| deviation(s_at(i))).collect();
+        let following = across.filter(|a| a.section == SectionRule::ContactPoint);
+        let (mut sections, mut hertz) = (None, None);
+        let (radial, nominal_section): (Vec<f64>, f64) = match following {
+            None => (
+                (0..n).map(|i| opening(s_at(i), input.lateral_offset)).collect(),
+                input.lateral_offset,
+            ),
+            Some(a) => {
+                let c = a.clearance;
+                let mut open = vec![0.0; c.len()];
+                let (mut ys, mut gs, mut lifts) = (Vec::with_capacity(n), Vec::new(), Vec::with_capacity(n));
+                for i in 0..n {
+                    let s = s_at(i);
+                    for (j, o) in open.iter_mut().enumerate() {
+                        let y = c.y(j);
+                        *o = if y.abs() < half_width { opening(s, y) } else { 0.0 };
+                    }
+                    let (j, lift) = c.lowest(&open, a.tolerance);
+                    lifts.push(lift);
+                    ys.push(c.y(j));
+                    if a.follow_hertz {
+                        gs.push(c.hertz[j].ok_or_else(|| DynamicsError::Invalid {
+                            parameter: "contact.hertz".into(),
+                            value: m_to_mm(c.y(j)),
+                            allowed: format!(
+                                "a contact point where the profiles are Hertzian (not at wheel y = {:.2} mm, where \
+                                 the flat moves the contact); use the multi-strip input or a fixed coefficient",
+                                m_to_mm(c.y(j))
+                            ),
+                        })?);
+                    }
+                }
+                sections = Some(ys);
+                hertz = a.follow_hertz.then_some(gs);
+                (lifts, c.y(c.contact))
+            }
+        };
         let trajectory = if is_trajectory_model {
             radial.clone()
         } else {
             centre_drop(&radial, start, STEP, radius)
         };
-        let values = match input.mode {
-            InputMode::Trajectory => trajectory.clone(),
-            InputMode::RadiusDeviation => radial,
+        let strips = match (input.mode, across.and_then(|a| a.strips)) {
+            (InputMode::MultiStrip, Some((c, stiffness))) => {
+                let inside: Vec<usize> = (0..c.len()).filter(|&j| c.y(j).abs() < half_width).collect();
+                let (first_open, open) = match (inside.first(), inside.last()) {
+                    (Some(&a), Some(&b)) => (a, b - a + 1),
+                    _ => (0, 0),
+                };
+                let mut openings = Vec::with_capacity(n * open);
+                for i in 0..n {
+                    openings.extend((first_open..first_open + open).map(|j| opening(s_at(i), c.y(j))));
+                }
+                Some(Strips {
+                    gap: c.gap.clone(),
+                    stiffness,
+                    first_open,
+                    open,
+                    openings,
+                })
+            }
+            (InputMode::MultiStrip, None) => {
+                return Err(DynamicsError::Invalid {
+                    parameter: "input".into(),
+                    value: f64::NAN,
+                    allowed: "multi-strip with the strips of the profiles (an internal call without them)".into(),
+                });
+            }
+            _ => None,
+        };
+        let values = match (input.mode, &strips) {
+            (InputMode::Trajectory, _) => trajectory.clone(),
+            // The strips' rigid lift: how far the lowest strip is from touching.
+            (InputMode::MultiStrip, Some(st)) => (0..n)
+                .map(|i| {
+                    st.clearances(Some((i.min(n - 2), if i == n - 1 { 1.0 } else { 0.0 })))
+                        .fold(f64::INFINITY, f64::min)
+                })
+                .collect(),
+            _ => radial,
         };
         let slopes = trajectory.windows(2).map(|w| (w[1] - w[0]) / STEP);
         let (lo, hi) = slopes.fold((0.0f64, 0.0f64), |(lo, hi), s| (lo.min(s), hi.max(s)));
-        Some(Self {
+        Ok(Some(Self {
             start,
             step: STEP,
             values,
             half_length: half,
             dip_angle: hi - lo,
-        })
+            sections,
+            nominal_section,
+            hertz,
+            strips,
+        }))
+    }
+
+    /// Sample index and fraction at s, if s is inside the table.
+    #[inline]
+    fn locate(&self, s: f64) -> Option<(usize, f64)> {
+        let u = (s - self.start) / self.step;
+        // NaN fails this test too.
+        if u.is_nan() || u < 0.0 {
+            return None;
+        }
+        let i = u as usize;
+        if i + 1 >= self.values.len() {
+            return None;
+        }
+        Some((i, u - i as f64))
     }
 
     /// e(s), linearly interpolated; 0 outside the flat.
     #[inline]
     pub fn at(&self, s: f64) -> f64 {
-        let u = (s - self.start) / self.step;
-        // NaN fails this test too.
-        if u.is_nan() || u < 0.0 {
-            return 0.0;
+        match self.locate(s) {
+            Some((i, f)) => self.values[i] * (1.0 - f) + self.values[i + 1] * f,
+            None => 0.0,
         }
-        let i = u as usize;
-        if i + 1 >= self.values.len() {
-            return 0.0;
-        }
-        let f = u - i as f64;
-        self.values[i] * (1.0 - f) + self.values[i + 1] * f
     }
 
     /// Largest input, m.
     pub fn depth(&self) -> f64 {
         self.values.iter().copied().fold(0.0, f64::max)
     }
-}
 
+    /// Local wheel y of the section the contact rolls on at s, m.
+    pub fn section_at(&self, s: f64) -> f64 {
+        match (&self.sections, self.locate(s)) {
+            (Some(ys), Some((i, f))) => {
+                if f < 0.5 {
+                    ys[i]
+                } else {
+                    ys[i + 1]
+                }
+            }
+            _ => self.nominal_section,
+        }
+    }
+
+    /// The Hertz coefficient at s when it follows the contact point (None: the run's own).
+    #[inline]
+    pub fn hertz_at(&self, s: f64) -> Option<f64> {
+        let (g, (i, f)) = (self.hertz.as_ref()?, self.locate(s)?);
+        Some(g[i] * (1.0 - f) + g[i + 1] * f)
+    }
+
+    /// The smallest Hertz coefficient over the flat (the stiffest contact), if it follows the contact.
+    pub fn min_hertz(&self) -> Option<f64> {
+        self.hertz
+            .as_ref()
+            .map(|g| g.iter().copied().fold(f64::INFINITY, f64::min))
+    }
+
+    /// The flat wheel's force at approach `delta` (m, before the flat's input) and tread coordinate s, with
+    /// the Hertz coefficient `g` of the run and the flexibility `c` in series.
+    #[inline]
+    pub fn force(&self, delta: f64, s: f64, g: f64, c: f64) -> f64 {
+        match &self.strips {
+            Some(st) => st.force_in_series(delta, c, self.locate(s)),
+            None => super::hertz::force_in_series(delta - self.at(s), self.hertz_at(s).unwrap_or(g), c),
+        }
+    }
+
+    /// Compression of the flat wheel's contact under the force `p` off the flat (m) and its tangent
+    /// stiffness (N/m), for the static start, with the run's coefficient `g`.
+    pub fn compression(&self, p: f64, g: f64) -> (f64, f64) {
+        match &self.strips {
+            Some(st) => st.compression(p),
+            None => (super::hertz::compression(p, g), super::hertz::tangent_stiffness(p, g)),
+        }
+    }
+
+    /// Tangent stiffness of the flat wheel's contact at the force `p`, N/m, with the run's `g`: the
+    /// strips with none opened (the most of them touching), or Hertz with the smallest G over the flat.
+    pub fn stiffness_bound(&self, p: f64, g: f64) -> f64 {
+        match &self.strips {
+            Some(st) => st.compression(p).1,
+            None => super::hertz::tangent_stiffness(p, self.min_hertz().map_or(g, |m| m.min(g))),
+        }
+    }
+}
 /// Wheel-centre drop over a rigid flat rail for radius deviations `dr` sampled at s = start + i·step:
 /// R − max_σ (R − Δr(σ))·cos((σ − s)/R), with the unworn tread outside the samples.
 fn centre_drop(dr: &[f64], start: f64, step: f64, radius: f64) -> Vec<f64> {
@@ -183,7 +455,7 @@ mod tests {
     #[test]
     fn trajectory_of_a_chord_is_the_pivot_drop_of_table_1() {
         let (d, r) = (0.6e-3, 0.46);
-        let e = Excitation::new(&chord(d, r), r).unwrap();
+        let e = Excitation::new(&chord(d, r), r, None).unwrap().unwrap();
         let reference = Baseline::NewFlatTrajectory {
             length: (8.0 * r * d).sqrt(),
             wheel_radius: r,
@@ -234,9 +506,9 @@ mod tests {
             depth: d,
             wheel_radius: r,
         });
-        let traj = Excitation::new(&input, r).unwrap();
+        let traj = Excitation::new(&input, r, None).unwrap().unwrap();
         input.mode = InputMode::RadiusDeviation;
-        let radial = Excitation::new(&input, r).unwrap();
+        let radial = Excitation::new(&input, r, None).unwrap().unwrap();
         for i in -100..=100 {
             let s = i as f64 * 2e-4;
             assert!(traj.at(s) <= radial.at(s) + 1e-12);
@@ -249,8 +521,12 @@ mod tests {
             lateral_offset: 0.0,
         };
         let (t, rd) = (
-            Excitation::new(&gentle(InputMode::Trajectory), r).unwrap(),
-            Excitation::new(&gentle(InputMode::RadiusDeviation), r).unwrap(),
+            Excitation::new(&gentle(InputMode::Trajectory), r, None)
+                .unwrap()
+                .unwrap(),
+            Excitation::new(&gentle(InputMode::RadiusDeviation), r, None)
+                .unwrap()
+                .unwrap(),
         );
         for i in -40..=40 {
             let s = i as f64 * 2.5e-3;

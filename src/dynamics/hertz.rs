@@ -1,24 +1,16 @@
 //! The normal wheel–rail force: Hertz's law without tension, P = (δ/G)^(3/2) for δ > 0, else 0.
 
 use super::params::HertzCoefficient;
-
-/// Zhai's Hertz coefficient G for a conical tread, m/N^(2/3): G = 4.57·R^−0.149·1e−8 (R in m).
-pub fn zhai_conical(wheel_radius: f64) -> f64 {
-    4.57 * wheel_radius.powf(-0.149) * 1e-8
-}
-
-/// Zhai's Hertz coefficient G for a worn tread, m/N^(2/3): G = 3.86·R^−0.115·1e−8 (R in m).
-pub fn zhai_worn(wheel_radius: f64) -> f64 {
-    3.86 * wheel_radius.powf(-0.115) * 1e-8
-}
+use crate::contact::hertz::zhai;
 
 impl HertzCoefficient {
-    /// G in m/N^(2/3) for a wheel of `wheel_radius` (m).
-    pub fn value(self, wheel_radius: f64) -> f64 {
+    /// G in m/N^(2/3) for a wheel of `wheel_radius` (m); None for the one that needs the profiles.
+    pub fn value(self, wheel_radius: f64) -> Option<f64> {
         match self {
-            HertzCoefficient::Conical => zhai_conical(wheel_radius),
-            HertzCoefficient::Worn => zhai_worn(wheel_radius),
-            HertzCoefficient::Value { g } => g,
+            HertzCoefficient::Conical => Some(zhai(wheel_radius, false)),
+            HertzCoefficient::Worn => Some(zhai(wheel_radius, true)),
+            HertzCoefficient::Value { g } => Some(g),
+            HertzCoefficient::Profiles => None,
         }
     }
 }
@@ -66,7 +58,7 @@ mod tests {
 
     #[test]
     fn force_and_compression_are_inverse_and_never_pull() {
-        let g = zhai_conical(0.46);
+        let g = zhai(0.46, false);
         for p in [1e3, 7e4, 3e5] {
             let d = compression(p, g);
             assert!((force(d, g) - p).abs() < 1e-9 * p);
@@ -81,7 +73,7 @@ mod tests {
 
     #[test]
     fn series_flexibility_splits_the_compression() {
-        let g = zhai_conical(0.46);
+        let g = zhai(0.46, false);
         assert_eq!(force_in_series(90e-6, g, 0.0).to_bits(), force(90e-6, g).to_bits());
         for (p, c) in [(5e3, 1e-10), (7e4, 8e-11), (4e5, 3e-10)] {
             let delta = compression(p, g) + c * p;
@@ -93,9 +85,9 @@ mod tests {
     #[test]
     fn zhai_coefficients_for_a_460_mm_wheel() {
         // Hand evaluation: 0.46^−0.149 = 1.1226, 0.46^−0.115 = 1.0934.
-        assert!((zhai_conical(0.46) / 5.130e-8 - 1.0).abs() < 1e-3);
-        assert!((zhai_worn(0.46) / 4.221e-8 - 1.0).abs() < 1e-3);
+        assert!((zhai(0.46, false) / 5.130e-8 - 1.0).abs() < 1e-3);
+        assert!((zhai(0.46, true) / 4.221e-8 - 1.0).abs() < 1e-3);
         // A 70.9 kN static wheel load compresses the conical contact by about 88 µm.
-        assert!((compression(70.9e3, zhai_conical(0.46)) / 88.0e-6 - 1.0).abs() < 0.01);
+        assert!((compression(70.9e3, zhai(0.46, false)) / 88.0e-6 - 1.0).abs() < 0.01);
     }
 }

@@ -20,6 +20,7 @@ pub mod integrator;
 pub mod kernels;
 pub mod model;
 pub mod params;
+pub mod profiles;
 pub mod rail;
 pub mod receptance;
 pub mod run;
@@ -30,8 +31,8 @@ pub mod vehicle;
 
 pub use excitation::{FlatInput, FlatSource, InputMode};
 pub use params::{
-    BeamTheory, ContactParams, HertzCoefficient, ImpactPosition, RailSection, RunParams, Side, Simulation,
-    SolverParams, SpringDamper, SupportLayer, TrackParams, VehicleKind, VehicleParams,
+    BeamTheory, ContactParams, HertzCoefficient, ImpactPosition, ProfilePair, RailSection, RunParams, SectionRule,
+    Side, Simulation, SolverParams, SpringDamper, StripParams, SupportLayer, TrackParams, VehicleKind, VehicleParams,
 };
 pub use receptance::{Receptance, ReceptancePoint, Resonance, receptance};
 pub use run::{Control, Histories, RunOutput, RunSummary, simulate};
@@ -52,4 +53,6 @@ pub enum DynamicsError {
     Diverged { time: f64, what: String },
     #[error("cancelled")]
     Cancelled,
+    #[error("{0}")]
+    Contact(String),
 }

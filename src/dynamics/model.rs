@@ -69,6 +69,8 @@ pub struct Model {
     pub wheel_force: Vec<f64>,
     pub wheel_rail_displacement: Vec<f64>,
     pub flat_input: f64,
+    /// Tread coordinate at the flat wheel's contact, m.
+    pub flat_s: f64,
     pub pad_force: f64,
 }
 
@@ -177,6 +179,7 @@ impl Model {
             wheel_force: vec![0.0; wheels],
             wheel_rail_displacement: vec![0.0; wheels],
             flat_input: 0.0,
+            flat_s: 0.0,
             pad_force: 0.0,
         }
     }
@@ -261,6 +264,7 @@ impl System for Model {
             c.lower.apply(force, a);
         }
         self.update_wheel_shapes(t);
+        self.flat_s = self.flat.as_ref().map_or(0.0, |f| f.s0 + self.speed * t);
         self.flat_input = self.flat_input_at(t);
         let (kp, cp) = (self.pad.stiffness, self.pad.damping);
         let nl = self.layout.layers;
@@ -304,11 +308,14 @@ impl System for Model {
                 }
                 let shape = &self.wheel_shapes[w * n..(w + 1) * n];
                 let (u, _) = dot2(shape, q, q);
-                let e = match &self.flat {
-                    Some(f) if f.wheel == w => self.flat_input,
-                    _ => 0.0,
+                let delta = wheel.point.eval(x) - u;
+                let p = match &self.flat {
+                    Some(f) if f.wheel == w => {
+                        f.excitation
+                            .force(delta, self.flat_s, self.hertz_g, self.residual_flexibility)
+                    }
+                    _ => hertz::force_in_series(delta, self.hertz_g, self.residual_flexibility),
                 };
-                let p = hertz::force_in_series(wheel.point.eval(x) - u - e, self.hertz_g, self.residual_flexibility);
                 self.wheel_force[w] = p;
                 self.wheel_rail_displacement[w] = u + self.residual_flexibility * p;
                 wheel.point.apply(-p, a);

@@ -337,12 +337,98 @@ pub enum HertzCoefficient {
     Worn,
     /// A user value, m/N^(2/3).
     Value { g: f64 },
+    /// Hertz's elliptical contact from the principal curvatures of the wheel and rail profiles
+    /// (`contact.profiles`) at the contact point, steel on steel; with `section = contact-point` the flat
+    /// wheel's G follows its contact point over the flat.
+    Profiles,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+/// Which lateral section of the flat the flat wheel rolls on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum SectionRule {
+    /// A fixed section (the flat input's lateral offset; the centre section by default).
+    #[default]
+    Fixed,
+    /// The section under the contact point, which the contact geometry of `contact.profiles` finds at every
+    /// position over the flat ("updated synchronously"): the contact may jump sideways off the flat's centre.
+    ContactPoint,
+}
+
+/// The wheel and rail profiles and how they sit on the track, for the options that use the contact
+/// geometry (frames and conventions in [`crate::contact`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ProfilePair {
+    /// Wheel profile: LMA, LMB10, S1002, or a profile file.
+    pub wheel: String,
+    /// Rail profile: CHN60, 60E1, or a profile file.
+    pub rail: String,
+    /// Track gauge, m, measured `gauge_depth` below the rail top.
+    pub gauge: f64,
+    pub gauge_depth: f64,
+    /// Rail cant (1/40 → 0.025; 0 for upright rails).
+    pub cant: f64,
+    /// Wheelset back-to-back distance, m.
+    pub back_to_back: f64,
+    /// Lateral displacement of the flat wheelset, m.
+    pub lateral: f64,
+    /// Accuracy of the contact search, m: the gap change that moves the contact point (see
+    /// [`crate::contact::jump`]).
+    pub tolerance: f64,
+}
+
+impl Default for ProfilePair {
+    fn default() -> Self {
+        Self {
+            wheel: "LMB10".into(),
+            rail: "CHN60".into(),
+            gauge: 1.435,
+            gauge_depth: 0.014,
+            cant: 1.0 / 40.0,
+            back_to_back: 1.353,
+            lateral: 0.0,
+            tolerance: 10e-6,
+        }
+    }
+}
+
+/// The multi-strip normal contact (input mode `multi-strip`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct StripParams {
+    /// Width of one strip across the tread, m.
+    pub width: f64,
+    /// Strips cover the tread where its gap to the rail (without the flat) is below this, m: beyond any
+    /// compression the contact reaches.
+    pub gap_limit: f64,
+}
+
+impl Default for StripParams {
+    fn default() -> Self {
+        Self {
+            width: 0.5e-3,
+            gap_limit: 0.5e-3,
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields, default)]
 pub struct ContactParams {
     pub hertz: HertzCoefficient,
+    pub section: SectionRule,
+    pub profiles: ProfilePair,
+    pub strips: StripParams,
+}
+
+impl ContactParams {
+    /// Whether a run needs the contact geometry of the profiles.
+    pub fn uses_profiles(&self, mode: super::InputMode) -> bool {
+        self.hertz == HertzCoefficient::Profiles
+            || self.section == SectionRule::ContactPoint
+            || mode == super::InputMode::MultiStrip
+    }
 }
 
 /// Time integration: Zhai's explicit two-step method.

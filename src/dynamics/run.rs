@@ -2,10 +2,12 @@
 //! equilibrium, integrate until the impact has decayed, and measure P1, contact loss and P2.
 
 use super::DynamicsError;
-use super::excitation::{Excitation, FlatInput};
+use super::excitation::{Across, Excitation, FlatInput, InputMode};
 use super::integrator::Zhai;
 use super::model::{FlatOnWheel, Model, support_positions};
+use super::params::HertzCoefficient;
 use super::params::Simulation;
+use super::profiles;
 use super::receptance::equivalent_track;
 use super::statics::equilibrium;
 use super::vehicle::Vehicle;
@@ -61,6 +63,10 @@ pub struct RunSummary {
     pub p2_jenkins: Option<f64>,
     /// Total equivalent dip angle 2α of the flat, rad.
     pub dip_angle: f64,
+    /// Largest lateral move of the flat wheel's contact section from where it rolls off the flat, m.
+    pub contact_shift: f64,
+    /// Hertz coefficient of the contacts off the flat, m/N^(2/3).
+    pub hertz_g: f64,
     pub dofs: usize,
     pub steps: usize,
     pub dt: f64,
@@ -90,6 +96,8 @@ pub struct Histories {
     pub flat_input: Vec<f64>,
     /// Wheel rotation from the flat centre at the bottom, rad.
     pub flat_angle: Vec<f64>,
+    /// Local wheel y of the section the flat wheel's contact rolls on, m.
+    pub contact_section: Vec<f64>,
 }
 
 /// Distance kept between every wheel and the rail's simply supported ends, m.
@@ -158,10 +166,10 @@ pub fn simulate(sim: &Simulation, flat: &FlatInput, speed: f64, control: &Contro
             allowed: format!("0 … {} for this vehicle", sim.vehicle.wheelsets() - 1),
         });
     }
-    let excitation = Excitation::new(flat, sim.vehicle.wheel_radius);
+    let static_load = sim.vehicle.static_wheel_load();
+    let (excitation, hertz_g) = flat_contact(sim, flat, static_load)?;
     let half = excitation.as_ref().map_or(0.0, |e| e.half_length);
     let placement = place(sim, &vehicle, flat_wheel, half, speed)?;
-    let hertz_g = sim.contact.hertz.value(sim.vehicle.wheel_radius);
     let dip_angle = excitation.as_ref().map_or(0.0, |e| e.dip_angle);
     let has_flat = excitation.is_some();
     let flat_on_wheel = excitation.map(|excitation| FlatOnWheel {
@@ -171,7 +179,6 @@ pub fn simulate(sim: &Simulation, flat: &FlatInput, speed: f64, control: &Contro
     });
     let mut model = Model::new(vehicle, &sim.track, speed, placement.lead_x0, hertz_g, flat_on_wheel);
     model.wheel_radius = sim.vehicle.wheel_radius;
-    let static_load = sim.vehicle.static_wheel_load();
     let estimate = stability::estimate(
         &model,
         sim.solver.stability_force_factor * static_load,
@@ -240,6 +247,46 @@ pub fn simulate(sim: &Simulation, flat: &FlatInput, speed: f64, control: &Contro
     Ok(RunOutput { summary, histories: h })
 }
 
+/// The flat's input table and the Hertz coefficient of the wheels, from the profiles' contact geometry
+/// where the run's options use it.
+fn flat_contact(
+    sim: &Simulation,
+    flat: &FlatInput,
+    static_load: f64,
+) -> Result<(Option<Excitation>, f64), DynamicsError> {
+    let radius = sim.vehicle.wheel_radius;
+    let contact = &sim.contact;
+    if !contact.uses_profiles(flat.mode) {
+        let g = contact.hertz.value(radius).expect("a coefficient without profiles");
+        return Ok((Excitation::new(flat, radius, None)?, g));
+    }
+    let pair = profiles::Pair::new(&contact.profiles, radius, sim.run.flat_side)?;
+    let clearance = pair.clearance(profiles::SECTION_STEP, profiles::section_gap_limit(flat))?;
+    let g = match contact.hertz.value(radius) {
+        Some(g) => g,
+        None => clearance.hertz[clearance.contact].ok_or_else(|| DynamicsError::Invalid {
+            parameter: "contact.hertz".into(),
+            value: f64::NAN,
+            allowed: "profiles whose contact point is Hertzian (both relative curvatures positive)".into(),
+        })?,
+    };
+    let strips = if flat.mode == InputMode::MultiStrip {
+        let c = pair.clearance(contact.strips.width, contact.strips.gap_limit)?;
+        let stiffness = profiles::strip_stiffness(&c, g, static_load);
+        Some((c, stiffness))
+    } else {
+        None
+    };
+    let across = Across {
+        clearance: &clearance,
+        section: contact.section,
+        tolerance: contact.profiles.tolerance,
+        follow_hertz: contact.hertz == HertzCoefficient::Profiles,
+        strips: strips.as_ref().map(|(c, k)| (c, *k)),
+    };
+    Ok((Excitation::new(flat, radius, Some(&across))?, g))
+}
+
 struct SummaryInputs {
     static_load: f64,
     flexibility: f64,
@@ -280,6 +327,11 @@ fn summarise(sim: &Simulation, model: &Model, h: &Histories, wheel: usize, s: Su
         p2,
         p2_jenkins,
         dip_angle: s.dip_angle,
+        contact_shift: model.flat.as_ref().map_or(0.0, |f| {
+            let y0 = f.excitation.nominal_section;
+            h.contact_section.iter().fold(0.0, |m, &y| f64::max(m, (y - y0).abs()))
+        }),
+        hertz_g: model.hertz_g,
         dofs: model.layout.total,
         steps: s.steps,
         dt: sim.solver.dt,
@@ -320,6 +372,7 @@ impl Histories {
             flat_wheel_x: Vec::with_capacity(n),
             flat_input: Vec::with_capacity(n),
             flat_angle: Vec::with_capacity(n),
+            contact_section: Vec::with_capacity(n),
         }
     }
 
@@ -355,5 +408,7 @@ impl Histories {
         self.flat_input.push(model.flat_input);
         let s = model.flat.as_ref().map_or(0.0, |f| f.s0 + model.speed * t);
         self.flat_angle.push(s / model.wheel_radius);
+        self.contact_section
+            .push(model.flat.as_ref().map_or(0.0, |f| f.excitation.section_at(s)));
     }
 }

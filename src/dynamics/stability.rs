@@ -77,6 +77,10 @@ pub fn estimate(model: &Model, force_bound: f64, psi: f64, phi: f64) -> Stabilit
     }
     let kh = hertz::tangent_stiffness(force_bound, model.hertz_g);
     for (w, wheel) in model.vehicle.wheels.iter().enumerate() {
+        let kh = match &model.flat {
+            Some(f) if f.wheel == w => f.excitation.stiffness_bound(force_bound, model.hertz_g),
+            _ => kh,
+        };
         let sparse = wheel
             .point
             .terms

@@ -102,12 +102,15 @@ pub fn equilibrium(model: &Model, column_stiffness: f64) -> Result<Equilibrium, 
                 res[i] += c * p[w];
             }
             let pw = p[w].max(1e-3);
-            res[nv + w] =
-                wheel.point.eval(xv.as_slice()) - (compliance.row(w) * &p)[0] - hertz::compression(pw, g) - e[w];
+            let (compression, stiffness) = match &model.flat {
+                Some(f) if f.wheel == w => f.excitation.compression(pw, g),
+                _ => (hertz::compression(pw, g), hertz::tangent_stiffness(pw, g)),
+            };
+            res[nv + w] = wheel.point.eval(xv.as_slice()) - (compliance.row(w) * &p)[0] - compression - e[w];
             for b in 0..nw {
                 jac[(nv + w, nv + b)] = -compliance[(w, b)];
             }
-            jac[(nv + w, nv + w)] -= 1.0 / hertz::tangent_stiffness(pw, g);
+            jac[(nv + w, nv + w)] -= 1.0 / stiffness;
         }
         let step = jac.lu().solve(&(-&res)).ok_or_else(|| DynamicsError::Invalid {
             parameter: "vehicle".into(),

@@ -111,10 +111,26 @@ fn spring_damper(prefix: &str, s: &SpringDamper) -> Checked {
 }
 
 pub fn contact(c: &ContactParams) -> Checked {
-    match c.hertz {
-        HertzCoefficient::Value { g } => check_positive("contact.hertz", "g", g, "m/N^(2/3)"),
-        HertzCoefficient::Conical | HertzCoefficient::Worn => Ok(()),
+    if let HertzCoefficient::Value { g } = c.hertz {
+        check_positive("contact.hertz", "g", g, "m/N^(2/3)")?;
     }
+    let p = "contact.profiles";
+    let pr = &c.profiles;
+    within(p, "gauge", pr.gauge, 0.9, 2.0, "m")?;
+    within(p, "gauge_depth", pr.gauge_depth, 0.0, 0.03, "m")?;
+    within(p, "cant", pr.cant, 0.0, 0.05, "(a slope: 1/40 = 0.025)")?;
+    within(p, "back_to_back", pr.back_to_back, 0.9, 2.0, "m")?;
+    within(p, "lateral", pr.lateral, -0.05, 0.05, "m")?;
+    within(p, "tolerance", pr.tolerance, 0.0, 1e-3, "m")?;
+    within("contact.strips", "width", c.strips.width, 1e-5, 5e-3, "m")?;
+    within("contact.strips", "gap_limit", c.strips.gap_limit, 1e-5, 0.02, "m")
+}
+
+fn within(prefix: &str, field: &str, value: f64, lo: f64, hi: f64, unit: &str) -> Checked {
+    if value.is_finite() && (lo..=hi).contains(&value) {
+        return Ok(());
+    }
+    Err(invalid(prefix, field, value, format!("[{lo}, {hi}] {unit}")))
 }
 
 pub fn solver(s: &SolverParams) -> Checked {

@@ -120,7 +120,7 @@ impl Preset {
         Simulation {
             vehicle: self.vehicle.clone().unwrap_or_default(),
             track: self.track.clone().unwrap_or_default(),
-            contact: self.contact.unwrap_or_default(),
+            contact: self.contact.clone().unwrap_or_default(),
             solver: self.solver.unwrap_or_default(),
             run: self.run.unwrap_or_default(),
         }

@@ -79,6 +79,7 @@ fn columns(h: &Histories) -> Vec<Column<'_>> {
         column("flat_wheel_x_m", &h.flat_wheel_x, si),
         column("flat_angle_rad", &h.flat_angle, si),
         column("flat_input_mm", &h.flat_input, m_to_mm),
+        column("contact_section_mm", &h.contact_section, m_to_mm),
     ];
     for (i, force) in h.wheel_force.iter().enumerate() {
         c.push(column(format!("{}_force_kn", wheel_name(i)), force, n_to_kn));
@@ -124,6 +125,7 @@ mod tests {
             flat_wheel_x: samples(0.01),
             flat_input: samples(1e-5),
             flat_angle: samples(-0.1),
+            contact_section: samples(1e-3),
         }
     }
 
@@ -155,6 +157,7 @@ mod tests {
                 "flat_wheel_x_m",
                 "flat_angle_rad",
                 "flat_input_mm",
+                "contact_section_mm",
                 "wheelset1_left_force_kn",
                 "wheelset1_right_force_kn",
                 "wheelset1_displacement_mm",
@@ -171,8 +174,9 @@ mod tests {
         let last = &rows[2];
         let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs();
         assert!(close(last[0], h.time[2]) && close(last[3], 1e3 * h.flat_input[2]));
-        assert!(close(last[5], 1e-3 * h.wheel_force[1][2]) && close(last[6], 1e3 * h.wheelset_displacement[0][2]));
-        assert!(close(last[7], h.wheelset_acceleration[0][2]) && close(last[9], 1e-3 * h.pad_force[2]));
+        assert!(close(last[4], 1e3 * h.contact_section[2]));
+        assert!(close(last[6], 1e-3 * h.wheel_force[1][2]) && close(last[7], 1e3 * h.wheelset_displacement[0][2]));
+        assert!(close(last[8], h.wheelset_acceleration[0][2]) && close(last[10], 1e-3 * h.pad_force[2]));
     }
 
     #[test]

@@ -5,7 +5,7 @@
 
 use super::preset::Preset;
 use crate::dynamics::{InputMode, RunSummary};
-use crate::units::{n_to_kn, rad_to_mrad, s_to_ms};
+use crate::units::{m_to_mm, n_to_kn, rad_to_mrad, s_to_ms};
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
@@ -70,6 +70,10 @@ pub struct RunFigures {
     pub p2_jenkins_kn: Option<f64>,
     pub p2_cutoff_hz: f64,
     pub dip_angle_mrad: f64,
+    /// Largest sideways move of the flat wheel's contact section over the flat, mm.
+    pub contact_shift_mm: f64,
+    /// Hertz coefficient of the contacts off the flat, m/N^(2/3).
+    pub hertz_g: f64,
     pub dofs: usize,
     pub steps: usize,
     pub dt_s: f64,
@@ -90,6 +94,8 @@ impl RunFigures {
             p2_jenkins_kn: s.p2_jenkins.map(n_to_kn),
             p2_cutoff_hz,
             dip_angle_mrad: rad_to_mrad(s.dip_angle),
+            contact_shift_mm: m_to_mm(s.contact_shift),
+            hertz_g: s.hertz_g,
             dofs: s.dofs,
             steps: s.steps,
             dt_s: s.dt,

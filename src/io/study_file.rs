@@ -21,7 +21,7 @@ use std::path::{Path, PathBuf};
 const MARK: &str = "# wheelflat-study ";
 
 /// The columns, inputs first, then the run's figures (named like `simulate --json`), then `error`.
-pub const COLUMNS: [&str; 22] = [
+pub const COLUMNS: [&str; 23] = [
     "index",
     "key",
     "speed_kmh",
@@ -40,6 +40,7 @@ pub const COLUMNS: [&str; 22] = [
     "p2_kn",
     "p2_jenkins_kn",
     "dip_angle_mrad",
+    "contact_shift_mm",
     "dofs",
     "steps",
     "dt_s",
@@ -127,6 +128,7 @@ impl Row {
                 );
                 cells.push(f.p2_jenkins_kn.map_or(String::new(), |x| x.to_string()));
                 cells.push(f.dip_angle_mrad.to_string());
+                cells.push(f.contact_shift_mm.to_string());
                 cells.push(f.dofs.to_string());
                 cells.push(f.steps.to_string());
                 cells.push(f.dt_s.to_string());

@@ -252,6 +252,8 @@ mod tests {
             p2: 90e3,
             p2_jenkins: Some(95e3),
             dip_angle: 0.05,
+            contact_shift: 0.0,
+            hertz_g: 5e-8,
             dofs: 10,
             steps: 8,
             dt: 1e-3,

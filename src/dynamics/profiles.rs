@@ -1,0 +1,107 @@
+//! The contact geometry of the wheel and rail profiles in a run: the flat wheelset on its track, the
+//! flat wheel's tread across its width ([`Clearance`]), and the stiffness of the multi-strip contact.
+//! The profiles are the same on both wheels, so a flat on the left wheel is the right wheel's case of the
+//! mirrored wheelset (lateral displacement −y).
+
+use super::DynamicsError;
+use super::excitation::{FlatInput, FlatSource};
+use super::params::{ProfilePair, Side};
+use crate::contact::format::{ReadOptions, load};
+use crate::contact::hertz::Elastic;
+use crate::contact::lateral::Clearance;
+use crate::contact::{ProfileKind, SearchOptions, Track, TrackOptions, Wheelset, WheelsetOptions};
+
+/// Lateral resolution of the section that follows the contact point, m.
+pub const SECTION_STEP: f64 = 0.25e-3;
+
+/// The flat wheelset and its track.
+pub struct Pair {
+    wheelset: Wheelset,
+    track: Track,
+    /// The flat wheel's lateral displacement in the frame where it is the right wheel, m.
+    lateral: f64,
+}
+
+fn contact_error(what: &str, e: impl std::fmt::Display) -> DynamicsError {
+    DynamicsError::Contact(format!("{what}: {e}"))
+}
+
+impl Pair {
+    pub fn new(pair: &ProfilePair, radius: f64, flat_side: Side) -> Result<Self, DynamicsError> {
+        let read = |p: &std::path::Path| std::fs::read_to_string(p);
+        let wheel = load(&pair.wheel, &ReadOptions::new(ProfileKind::Wheel), read)
+            .map_err(|e| contact_error("contact.profiles.wheel", e))?;
+        let rail = load(&pair.rail, &ReadOptions::new(ProfileKind::Rail), read)
+            .map_err(|e| contact_error("contact.profiles.rail", e))?;
+        let track = Track::new(
+            rail,
+            TrackOptions {
+                gauge: pair.gauge,
+                gauge_depth: pair.gauge_depth,
+                cant: pair.cant,
+            },
+        )
+        .map_err(|e| contact_error("contact.profiles", e))?;
+        let wheelset = Wheelset::new(
+            wheel,
+            WheelsetOptions {
+                back_to_back: pair.back_to_back,
+                radius,
+            },
+        )
+        .map_err(|e| contact_error("contact.profiles", e))?;
+        let lateral = match flat_side {
+            Side::Right => pair.lateral,
+            Side::Left => -pair.lateral,
+        };
+        Ok(Self {
+            wheelset,
+            track,
+            lateral,
+        })
+    }
+
+    /// The flat wheel's tread across its width at `step`, where its gap stays below `gap_limit`.
+    pub fn clearance(&self, step: f64, gap_limit: f64) -> Result<Clearance, DynamicsError> {
+        Clearance::new(
+            &self.wheelset,
+            &self.track,
+            self.lateral,
+            step,
+            gap_limit,
+            &SearchOptions::default(),
+            &Elastic::default(),
+        )
+        .map_err(|e| contact_error("contact.profiles", e))
+    }
+}
+
+/// How far from the contact the section can move: no point whose gap exceeds the flat's depth can become
+/// the lowest (the contact point itself opens by at most the depth).
+pub fn section_gap_limit(flat: &FlatInput) -> f64 {
+    let depth = match &flat.source {
+        FlatSource::None | FlatSource::Baseline(_) => 0.0,
+        FlatSource::Geometry(g) => {
+            let (hx, hy) = (g.half_length(), g.half_width());
+            let grid = 40;
+            (0..=grid)
+                .flat_map(|i| (0..=grid).map(move |j| (i, j)))
+                .map(|(i, j)| {
+                    let x = hx * (2.0 * i as f64 / grid as f64 - 1.0);
+                    let y = hy * (2.0 * j as f64 / grid as f64 - 1.0);
+                    g.deviation(x, y)
+                })
+                .fold(0.0, f64::max)
+        }
+    };
+    // Room for the grid's sampling of the depth and the search tolerance.
+    (1.2 * depth + 50e-6).min(0.02)
+}
+
+/// Stiffness of one strip, N/m: the strips of `clearance` compress under `static_load` as much as the
+/// Hertz contact of coefficient `g` does.
+pub fn strip_stiffness(clearance: &Clearance, g: f64, static_load: f64) -> f64 {
+    let delta = super::hertz::compression(static_load, g);
+    let overlap: f64 = clearance.gap.iter().map(|&c| (delta - c).max(0.0)).sum();
+    static_load / overlap
+}
