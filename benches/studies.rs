@@ -32,6 +32,9 @@ fn map_study() -> Study {
             mode: InputMode::RadiusDeviation,
             lateral_offset: 0.0,
             speed: 120.0 / 3.6,
+            presets: Vec::new(),
+            preset_name: "default".into(),
+            impact_sweep: None,
         },
         grid,
     }

@@ -25,6 +25,9 @@ fn small_study(dir: &std::path::Path) -> (Study, StudyDefinition) {
             mode: Default::default(),
             lateral_offset: 0.0,
             speed: 30.0,
+            presets: Vec::new(),
+            preset_name: preset.name.clone(),
+            impact_sweep: None,
         },
         grid: grid.clone(),
     };
@@ -36,7 +39,14 @@ fn small_study(dir: &std::path::Path) -> (Study, StudyDefinition) {
         section_mm: 0.0,
         speed_kmh: 108.0,
     };
-    (study, StudyDefinition { grid, base })
+    (
+        study,
+        StudyDefinition {
+            grid,
+            base,
+            impact_sweep: None,
+        },
+    )
 }
 
 fn rows(study: &Study, threads: usize) -> Vec<String> {
@@ -81,7 +91,11 @@ fn thread_count_does_not_change_the_results_and_points_are_single_runs() {
         lateral_offset: 0.0,
     };
     let run = simulate(&sim, &flat, 160.0 / 3.6, &Control::default()).unwrap();
-    let p1_kn: f64 = one[3].split(',').nth(10).unwrap().parse().unwrap();
+    let column = wheelflat::io::study_file::COLUMNS
+        .iter()
+        .position(|&c| c == "p1_kn")
+        .unwrap();
+    let p1_kn: f64 = one[3].split(',').nth(column).unwrap().parse().unwrap();
     assert_eq!(p1_kn, run.summary.p1 * 1e-3);
 }
 
@@ -155,4 +169,47 @@ fn the_new_flat_peaks_at_a_lower_speed_than_the_worn_one() {
         worn.0
     );
     assert!(new.1 > worn.1, "new flat P1 {} N, worn {} N", new.1, worn.1);
+}
+
+#[test]
+fn an_impact_sweep_reports_the_highest_and_lowest_p1_of_its_single_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let (mut study, _) = small_study(dir.path());
+    study.grid = Grid::new(vec![Axis::parse("speed-kmh=160").unwrap()]).unwrap();
+    study.base.impact_sweep = Some(4);
+    let result = study.compute(0, &Control::default()).unwrap();
+    let sweep = result.sweep.unwrap();
+    let flat = wheelflat::dynamics::FlatInput {
+        source: FlatChoice::Model.source(&study.base.params).unwrap(),
+        mode: Default::default(),
+        lateral_offset: 0.0,
+    };
+    let singles: Vec<(f64, f64)> = (0..4)
+        .map(|k| {
+            let mut sim = study.base.sim.clone();
+            let fraction = k as f64 / 4.0;
+            sim.run.impact_at = wheelflat::dynamics::ImpactPosition::Fraction { fraction };
+            let p1 = simulate(&sim, &flat, 160.0 / 3.6, &Control::default())
+                .unwrap()
+                .summary
+                .p1;
+            (fraction, p1)
+        })
+        .collect();
+    let max = singles
+        .iter()
+        .copied()
+        .fold((0.0, f64::MIN), |m, s| if s.1 > m.1 { s } else { m });
+    let min = singles
+        .iter()
+        .copied()
+        .fold((0.0, f64::MAX), |m, s| if s.1 < m.1 { s } else { m });
+    assert_eq!(result.outcome.unwrap().p1, max.1);
+    assert_eq!((sweep.at_max, sweep.at_min, sweep.p1_min), (max.0, min.0, min.1));
+    assert_eq!(
+        result.inputs.impact_at,
+        wheelflat::dynamics::ImpactPosition::Fraction { fraction: max.0 }
+    );
+    // Where the wheel lands matters: the positions differ.
+    assert!(max.1 > min.1, "{singles:?}");
 }

@@ -220,3 +220,69 @@ fn bad_study_options_say_what_is_wrong() {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+#[test]
+fn input_mode_and_preset_axes_and_an_impact_sweep_are_single_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let small = support::study::small_preset(d);
+    let small = small.to_str().unwrap();
+    let axis = format!("preset=single-wheelset,{small}");
+    ok(
+        d,
+        &[
+            "study",
+            "--preset",
+            small,
+            "--speed-kmh",
+            "150",
+            "--vary",
+            "input=radius-deviation,multi-strip",
+            "--vary",
+            &axis,
+            "--impact-sweep",
+            "2",
+            "--out",
+            "axes.csv",
+        ],
+    );
+    let text = std::fs::read_to_string(d.join("axes.csv")).unwrap();
+    let header: Vec<&str> = text.lines().nth(1).unwrap().split(',').collect();
+    let rows: Vec<Vec<&str>> = text.lines().skip(2).map(|r| r.split(',').collect()).collect();
+    assert_eq!(rows.len(), 4, "{text}");
+    let cell = |row: &[&str], name: &str| row[header.iter().position(|h| *h == name).unwrap()].to_string();
+    let mut seen = Vec::new();
+    for row in &rows {
+        let (input, preset) = (cell(row, "input"), cell(row, "preset"));
+        let (p1, p1_min): (f64, f64) = (
+            cell(row, "p1_kn").parse().unwrap(),
+            cell(row, "p1_min_over_positions_kn").parse().unwrap(),
+        );
+        assert!(p1_min <= p1, "{row:?}");
+        seen.push((input.clone(), preset.clone()));
+        // The highest of the sweep is the single run landing where the row says.
+        let run = ok(
+            d,
+            &[
+                "simulate",
+                "--preset",
+                &preset,
+                "--speed-kmh",
+                "150",
+                "--input",
+                &input,
+                "--impact-at",
+                &cell(row, "impact_at"),
+                "--json",
+            ],
+        );
+        assert_eq!(p1, json_number(&run, "p1_kn"), "{row:?}");
+    }
+    let mut want: Vec<(String, String)> = ["multi-strip", "radius-deviation"]
+        .into_iter()
+        .flat_map(|i| ["single-wheelset", small].map(|p| (i.to_string(), p.to_string())))
+        .collect();
+    seen.sort();
+    want.sort();
+    assert_eq!(seen, want);
+}

@@ -73,6 +73,9 @@ impl StudiesWorkspace {
             mode: Default::default(),
             lateral_offset: 0.0,
             speed: kmh_to_mps(self.speed_kmh),
+            presets: Vec::new(),
+            preset_name: "explorer".into(),
+            impact_sweep: None,
         };
         let record = RunInputs {
             wheelflat_version: RunInputs::this_version(),
@@ -87,7 +90,11 @@ impl StudiesWorkspace {
                 base,
                 grid: grid.clone(),
             },
-            StudyDefinition { grid, base: record },
+            StudyDefinition {
+                grid,
+                base: record,
+                impact_sweep: None,
+            },
         ))
     }
 

@@ -44,6 +44,10 @@ pub struct LimitsArgs {
     /// Worker threads [all cores].
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
     pub threads: Option<u16>,
+    /// Take each P1 as the highest over N impact positions across a support span (the worst landing
+    /// place) instead of the preset's one position.
+    #[arg(long = "impact-sweep", value_name = "N", value_parser = clap::value_parser!(u16).range(1..=100))]
+    pub impact_sweep: Option<u16>,
     #[arg(long)]
     pub json: bool,
 }
@@ -139,6 +143,9 @@ pub fn run(args: &LimitsArgs, out: &mut dyn Write) -> anyhow::Result<()> {
             mode: Default::default(),
             lateral_offset: 0.0,
             speed: kmh_to_mps(100.0),
+            presets: Vec::new(),
+            preset_name: preset.name.clone(),
+            impact_sweep: args.impact_sweep.map(usize::from),
         },
         stages,
         depths_mm: numbers(Variable::DepthMm, "--depth-mm", &args.depth_mm)?,

@@ -3,7 +3,7 @@
 
 use super::{FlatArgs, ShapeArgs};
 use crate::dynamics::params::{HertzCoefficient, ImpactPosition, SectionRule};
-use crate::dynamics::{FlatInput, InputMode, validate};
+use crate::dynamics::{FlatInput, InputMode, Simulation, validate};
 use crate::geometry::{FlatParams, FlatSurface};
 use crate::io::preset::{self, Preset};
 use crate::io::run_record::{FlatRecord, RunInputs};
@@ -25,9 +25,10 @@ pub struct RunArgs {
 
 #[derive(Debug, Clone, Args)]
 pub struct RunOptions {
-    /// A wheelflat preset with the flat and the dynamics (version 1 files take the default dynamics);
-    /// without it, the shipped CRH3C on slab track with the edge-worn 0.6 mm flat.
-    #[arg(long, value_name = "FILE")]
+    /// A wheelflat preset with the flat and the dynamics (version 1 files take the default dynamics),
+    /// by file or by a shipped preset's name (crh3c-slab, crh3c-ballasted, single-wheelset, …); without
+    /// it, the shipped CRH3C on slab track with the edge-worn 0.6 mm flat.
+    #[arg(long, value_name = "FILE|NAME")]
     pub preset: Option<PathBuf>,
     /// Running speed, km/h (120: the CRH3C's speed limit for 0.5–1 mm flats, the paper's Table 4).
     #[arg(
@@ -195,7 +196,7 @@ pub struct Resolved {
 pub fn resolve(args: &RunArgs) -> anyhow::Result<Resolved> {
     let o = &args.options;
     let base = match &o.preset {
-        Some(path) => Preset::load(path)?,
+        Some(path) => preset_by_name(&path.to_string_lossy())?,
         None => preset::default_dynamics(),
     };
     anyhow::ensure!(
@@ -204,26 +205,7 @@ pub fn resolve(args: &RunArgs) -> anyhow::Result<Resolved> {
         o.speed_kmh,
         mps_to_kmh(validate::MAX_SPEED)
     );
-    let mut sim = base.simulation();
-    if let Some(dt) = o.dt {
-        sim.solver.dt = dt;
-    }
-    if let Some(at) = o.impact_at {
-        sim.run.impact_at = at;
-    }
-    if o.follow_contact {
-        sim.contact.section = SectionRule::ContactPoint;
-    }
-    if let Some(g) = o.hertz {
-        sim.contact.hertz = g;
-    }
-    if let Some(wheel) = &o.wheel {
-        sim.contact.profiles.wheel = wheel.clone();
-    }
-    if let Some(rail) = &o.rail {
-        sim.contact.profiles.rail = rail.clone();
-    }
-    validate::simulation(&sim)?;
+    let sim = simulation_of(&base, o)?;
     let params = flat_params(&base.params(), args);
     let section_mm = o.section_mm.unwrap_or(0.0);
     anyhow::ensure!(
@@ -247,6 +229,47 @@ pub fn resolve(args: &RunArgs) -> anyhow::Result<Resolved> {
         lateral_offset: mm_to_m(section_mm),
     };
     Ok(Resolved { inputs, flat, choice })
+}
+
+/// The simulation of `preset` with the command line's run options in its place.
+pub fn simulation_of(preset: &Preset, o: &RunOptions) -> anyhow::Result<Simulation> {
+    let mut sim = preset.simulation();
+    if let Some(dt) = o.dt {
+        sim.solver.dt = dt;
+    }
+    if let Some(at) = o.impact_at {
+        sim.run.impact_at = at;
+    }
+    if o.follow_contact {
+        sim.contact.section = SectionRule::ContactPoint;
+    }
+    if let Some(g) = o.hertz {
+        sim.contact.hertz = g;
+    }
+    if let Some(wheel) = &o.wheel {
+        sim.contact.profiles.wheel = wheel.clone();
+    }
+    if let Some(rail) = &o.rail {
+        sim.contact.profiles.rail = rail.clone();
+    }
+    validate::simulation(&sim).map_err(|e| anyhow::anyhow!("preset '{}': {e}", preset.name))?;
+    Ok(sim)
+}
+
+/// A preset by the name of a shipped one (its file name without `.json`, e.g. crh3c-ballasted) or by
+/// its file.
+pub fn preset_by_name(name: &str) -> anyhow::Result<Preset> {
+    if std::path::Path::new(name).exists() {
+        return Ok(Preset::load(std::path::Path::new(name))?);
+    }
+    let shipped = preset::builtin()
+        .into_iter()
+        .zip(preset::BUILTIN.iter())
+        .find(|(_, (file, _))| std::path::Path::new(file).file_stem().is_some_and(|s| s == name));
+    match shipped {
+        Some((p, _)) => Ok(p),
+        None => Ok(Preset::load(std::path::Path::new(name))?),
+    }
 }
 
 /// The preset's flat with each flat option given on the command line in its place.

@@ -1,7 +1,7 @@
 //! `wheelflat study`: runs over a grid of one or two parameters, in parallel, appended to a study file
 //! as they finish; a rerun computes only the points the file lacks, `--shard I/N` only its share.
 
-use super::run_options::{Resolved, RunArgs, resolve};
+use super::run_options::{Resolved, RunArgs, preset_by_name, resolve, simulation_of};
 use crate::dynamics::Control;
 use crate::io::study_file::{Row, StudyDefinition, StudyTable, StudyWriter};
 use crate::studies::builtin::{self, Onset};
@@ -17,7 +17,9 @@ pub struct StudyArgs {
     /// A varied parameter: NAME=START:STOP:STEP or NAME=v1,v2,… for speed-kmh, depth-mm, alpha, beta,
     /// gamma (clipped to each point's feasible band), gamma-frac (0 … 1 across the band), impact-at
     /// (support, midspan or a fraction), model (flat, new, edge-worn, completely-worn, chord, trajectory,
-    /// haversine, indentation, steenbergen, surface, none). Once or twice.
+    /// haversine, indentation, steenbergen, surface, none), input (radius-deviation, trajectory,
+    /// multi-strip), preset (a shipped preset's name such as crh3c-ballasted, or a preset file: its
+    /// vehicle, track, contact and solver). Once or twice.
     #[arg(long = "vary", value_name = "NAME=VALUES")]
     pub vary: Vec<String>,
     /// A study of the paper instead of --vary: p1-speed (Fig. 11: P1 against speed for the three
@@ -26,6 +28,10 @@ pub struct StudyArgs {
     pub builtin: Option<String>,
     #[command(flatten)]
     pub run: RunArgs,
+    /// Run every point at N impact positions across a support span (0, 1/N, … after a support) and
+    /// report the highest P1, where it landed, and the lowest.
+    #[arg(long = "impact-sweep", value_name = "N", value_parser = clap::value_parser!(u16).range(1..=100))]
+    pub impact_sweep: Option<u16>,
     /// Run only the points with index % N == I − 1 (for job arrays; merge the files afterwards).
     #[arg(long, value_name = "I/N", value_parser = Shard::parse)]
     pub shard: Option<Shard>,
@@ -82,6 +88,14 @@ pub fn run(args: &StudyArgs, out: &mut dyn Write) -> anyhow::Result<()> {
             axis.variable.name()
         );
     }
+    let mut presets = Vec::new();
+    for axis in grid.axes.iter().filter(|a| a.variable == Variable::Preset) {
+        for name in &axis.values {
+            let preset = preset_by_name(&name.to_string())?;
+            presets.push((name.to_string(), simulation_of(&preset, &args.run.options)?));
+        }
+    }
+    let impact_sweep = args.impact_sweep.map(usize::from);
     let study = Study {
         base: StudyBase {
             sim: inputs.preset.simulation(),
@@ -90,11 +104,18 @@ pub fn run(args: &StudyArgs, out: &mut dyn Write) -> anyhow::Result<()> {
             mode: flat.mode,
             lateral_offset: flat.lateral_offset,
             speed: kmh_to_mps(inputs.speed_kmh),
+            presets,
+            preset_name: inputs.preset.name.clone(),
+            impact_sweep,
         },
         grid: grid.clone(),
     };
     let p2_cutoff = study.base.sim.run.p2_cutoff_hz;
-    let definition = StudyDefinition { grid, base: inputs };
+    let definition = StudyDefinition {
+        grid,
+        base: inputs,
+        impact_sweep,
+    };
     let (mut writer, rows) = StudyWriter::open(&args.out, &definition)?;
     let shard = args.shard.unwrap_or(Shard::WHOLE);
     let have: std::collections::BTreeSet<usize> = rows.iter().map(|r| r.index).collect();

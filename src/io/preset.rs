@@ -248,7 +248,7 @@ fn parse_shipped(file: &str, text: &str) -> Preset {
     Preset::parse(text, Path::new(file)).expect("shipped presets are valid")
 }
 
-const BUILTIN: [(&str, &str); 9] = [
+pub const BUILTIN: [(&str, &str); 9] = [
     ("presets/new-0.2mm.json", include_str!("../../presets/new-0.2mm.json")),
     ("presets/new-0.4mm.json", include_str!("../../presets/new-0.4mm.json")),
     ("presets/new-0.6mm.json", include_str!("../../presets/new-0.6mm.json")),

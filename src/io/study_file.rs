@@ -11,7 +11,7 @@ use super::figure::csv_field;
 use super::run_record::{RunFigures, RunInputs};
 use crate::dynamics::params::ImpactPosition;
 use crate::studies::{Grid, PointResult};
-use crate::units::m_to_mm;
+use crate::units::{m_to_mm, n_to_kn};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::io::Write;
@@ -21,7 +21,7 @@ use std::path::{Path, PathBuf};
 const MARK: &str = "# wheelflat-study ";
 
 /// The columns, inputs first, then the run's figures (named like `simulate --json`), then `error`.
-pub const COLUMNS: [&str; 23] = [
+pub const COLUMNS: [&str; 27] = [
     "index",
     "key",
     "speed_kmh",
@@ -32,6 +32,8 @@ pub const COLUMNS: [&str; 23] = [
     "gamma_requested",
     "model",
     "impact_at",
+    "input",
+    "preset",
     "p1_kn",
     "p1_time_ms",
     "min_force_kn",
@@ -41,6 +43,8 @@ pub const COLUMNS: [&str; 23] = [
     "p2_jenkins_kn",
     "dip_angle_mrad",
     "contact_shift_mm",
+    "p1_min_over_positions_kn",
+    "impact_at_p1_min",
     "dofs",
     "steps",
     "dt_s",
@@ -54,6 +58,9 @@ pub struct StudyDefinition {
     pub grid: Grid,
     /// The run every point starts from (the resolved preset, flat, input mode, section, speed).
     pub base: RunInputs,
+    /// Impact positions each point sweeps across a span, if it sweeps.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub impact_sweep: Option<usize>,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -111,6 +118,9 @@ impl Row {
             i.gamma_requested.map_or(String::new(), |g| g.to_string()),
             i.model.clone(),
             impact,
+            i.input.name().to_string(),
+            // Cells are split at commas (only the last, the error, may be quoted).
+            i.preset.replace(',', ";"),
         ];
         match &result.outcome {
             Ok(summary) => {
@@ -129,6 +139,13 @@ impl Row {
                 cells.push(f.p2_jenkins_kn.map_or(String::new(), |x| x.to_string()));
                 cells.push(f.dip_angle_mrad.to_string());
                 cells.push(f.contact_shift_mm.to_string());
+                match &result.sweep {
+                    Some(sw) => {
+                        cells.push(n_to_kn(sw.p1_min).to_string());
+                        cells.push(sw.at_min.to_string());
+                    }
+                    None => cells.extend([String::new(), String::new()]),
+                }
                 cells.push(f.dofs.to_string());
                 cells.push(f.steps.to_string());
                 cells.push(f.dt_s.to_string());

@@ -20,10 +20,14 @@ pub enum Variable {
     ImpactAt,
     /// The flat's model: see [`super::FlatModel`].
     Model,
+    /// How the flat enters the contact: radius-deviation, trajectory or multi-strip.
+    Input,
+    /// The vehicle, track, contact and solver of a preset (by name, resolved by the caller).
+    Preset,
 }
 
 impl Variable {
-    pub const ALL: [Variable; 8] = [
+    pub const ALL: [Variable; 10] = [
         Variable::SpeedKmh,
         Variable::DepthMm,
         Variable::Alpha,
@@ -32,6 +36,8 @@ impl Variable {
         Variable::GammaFrac,
         Variable::ImpactAt,
         Variable::Model,
+        Variable::Input,
+        Variable::Preset,
     ];
 
     /// The name on the command line.
@@ -45,6 +51,8 @@ impl Variable {
             Variable::GammaFrac => "gamma-frac",
             Variable::ImpactAt => "impact-at",
             Variable::Model => "model",
+            Variable::Input => "input",
+            Variable::Preset => "preset",
         }
     }
 
@@ -59,12 +67,22 @@ impl Variable {
             Variable::GammaFrac => "gamma_frac",
             Variable::ImpactAt => "impact_at",
             Variable::Model => "model",
+            Variable::Input => "input",
+            Variable::Preset => "preset",
         }
     }
 
     /// Takes names (not numbers).
     pub fn is_named(self) -> bool {
-        matches!(self, Variable::Model | Variable::ImpactAt)
+        matches!(
+            self,
+            Variable::Model | Variable::ImpactAt | Variable::Input | Variable::Preset
+        )
+    }
+
+    /// Takes names only (no ranges).
+    fn names_only(self) -> bool {
+        matches!(self, Variable::Model | Variable::Input | Variable::Preset)
     }
 
     fn parse(name: &str) -> Result<Self, StudyError> {
@@ -137,8 +155,8 @@ impl Axis {
             return Err(bad("no values after '='".into()));
         }
         let values = if list.contains(':') {
-            if variable.is_named() && variable == Variable::Model {
-                return Err(bad("model takes a list of names, not a range".into()));
+            if variable.names_only() {
+                return Err(bad(format!("{} takes a list of names, not a range", variable.name())));
             }
             range(list).map_err(bad)?.into_iter().map(Value::Number).collect()
         } else {
@@ -175,7 +193,14 @@ fn value(variable: Variable, item: &str) -> Result<Value, String> {
         return Err("an empty value in the list".into());
     }
     match variable {
-        Variable::Model => Ok(Value::Name(item.to_string())),
+        Variable::Model | Variable::Preset => Ok(Value::Name(item.to_string())),
+        Variable::Input => match crate::dynamics::InputMode::by_name(item) {
+            Some(_) => Ok(Value::Name(item.to_string())),
+            None => Err(format!(
+                "input '{item}' is not {}",
+                crate::dynamics::InputMode::ALL.map(|m| m.name()).join(", ")
+            )),
+        },
         // Impact positions by name, or as a fraction of the span.
         Variable::ImpactAt if matches!(item, "support" | "midspan") => Ok(Value::Name(item.to_string())),
         _ => number(item).map(Value::Number),

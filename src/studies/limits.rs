@@ -116,8 +116,8 @@ pub fn speed_limits(request: &LimitsRequest, control: &Control) -> Result<Vec<Li
             (Variable::SpeedKmh, &speed),
         ];
         match evaluate(&r.base, &assignments, control) {
-            Some((_, Ok(summary))) => Ok(summary.p1),
-            Some((_, Err(e))) => Err(e),
+            Some((_, Ok(summary), _)) => Ok(summary.p1),
+            Some((_, Err(e), _)) => Err(e),
             None => Err("cancelled".into()),
         }
     };
@@ -304,6 +304,9 @@ mod tests {
             mode: Default::default(),
             lateral_offset: 0.0,
             speed: 30.0,
+            presets: Vec::new(),
+            preset_name: String::new(),
+            impact_sweep: None,
         }
     }
 }

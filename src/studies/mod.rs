@@ -1,5 +1,6 @@
 //! Parameter studies on the dynamics engine (the paper's Figs. 11 and 12): grids over one or two of
-//! speed, depth, α, β, γ, the impact position and the flat's model; a parallel runner with progress and
+//! speed, depth, α, β, γ, the impact position, the flat's model, the input mode and the preset (and
+//! optionally a sweep of impact positions within each point); a parallel runner with progress and
 //! cancel that hands each finished point to a writer; deterministic shares of a grid for job arrays;
 //! speed limits from a force criterion; the built-in studies of the paper and their regimes.
 //!
@@ -13,7 +14,7 @@ pub mod runner;
 
 pub use grid::{Axis, Grid, Point, Shard, Value, Variable};
 pub use point::{FlatChoice, PointInputs, StudyBase};
-pub use runner::{PointResult, Progress, RunEnd, Study, run_points};
+pub use runner::{ImpactSweep, PointResult, Progress, RunEnd, Study, run_points};
 
 #[derive(Debug, thiserror::Error)]
 pub enum StudyError {

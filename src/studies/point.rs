@@ -73,6 +73,13 @@ pub struct StudyBase {
     pub lateral_offset: f64,
     /// m/s.
     pub speed: f64,
+    /// The simulations the `preset` axis names (resolved by the caller, with its overrides applied).
+    pub presets: Vec<(String, Simulation)>,
+    /// Name of the base simulation's preset, for the `preset` column.
+    pub preset_name: String,
+    /// Run every point at this many impact positions across a span and report the highest P1 (and the
+    /// lowest) instead of one position.
+    pub impact_sweep: Option<usize>,
 }
 
 /// The inputs of one point as they went into its run.
@@ -85,6 +92,8 @@ pub struct PointInputs {
     /// The `model` name of what the wheel carried.
     pub model: String,
     pub impact_at: ImpactPosition,
+    pub input: InputMode,
+    pub preset: String,
 }
 
 /// One point's run.
@@ -120,9 +129,26 @@ impl StudyBase {
         let mut gamma = None;
         let mut gamma_frac = None;
         let mut stage_shape = None;
+        let mut mode = self.mode;
+        let mut preset = self.preset_name.clone();
+        // A preset replaces the whole simulation: before the other axes change parts of it.
+        for &(_, value) in assignments.iter().filter(|(v, _)| *v == Variable::Preset) {
+            match self.presets.iter().find(|(name, _)| *name == value.to_string()) {
+                Some((name, s)) => {
+                    sim = s.clone();
+                    preset = name.clone();
+                }
+                None => problems.push(format!("preset '{value}' was not given to the study")),
+            }
+        }
         for &(variable, value) in assignments {
             let x = value.number();
             match (variable, x) {
+                (Variable::Preset, _) => {}
+                (Variable::Input, _) => match InputMode::by_name(&value.to_string()) {
+                    Some(m) => mode = m,
+                    None => problems.push(format!("input '{value}' is not a flat input mode")),
+                },
                 (Variable::SpeedKmh, Some(v)) => {
                     speed = kmh_to_mps(v);
                     speed_kmh = v;
@@ -174,6 +200,8 @@ impl StudyBase {
             gamma_requested,
             model,
             impact_at: sim.run.impact_at,
+            input: mode,
+            preset,
         };
         if !problems.is_empty() {
             return (inputs, Err(problems.join("; ")));
@@ -182,7 +210,7 @@ impl StudyBase {
             sim,
             flat: FlatInput {
                 source,
-                mode: self.mode,
+                mode,
                 lateral_offset: self.lateral_offset,
             },
             speed,
@@ -255,7 +283,34 @@ mod tests {
             mode: InputMode::RadiusDeviation,
             lateral_offset: 0.0,
             speed: kmh_to_mps(120.0),
+            presets: vec![(
+                "ballasted".into(),
+                Simulation {
+                    track: crate::dynamics::TrackParams::ballasted(),
+                    ..Simulation::default()
+                },
+            )],
+            preset_name: "base".into(),
+            impact_sweep: None,
         }
+    }
+
+    #[test]
+    fn presets_and_input_modes_set_the_run() {
+        let (inputs, run) = base().point(&[
+            (Variable::ImpactAt, &Value::Name("support".into())),
+            (Variable::Preset, &Value::Name("ballasted".into())),
+        ]);
+        let run = run.unwrap();
+        // The preset comes first, the impact position of the other axis still applies.
+        assert_eq!(run.sim.track, crate::dynamics::TrackParams::ballasted());
+        assert_eq!(run.sim.run.impact_at, ImpactPosition::Support);
+        assert_eq!(inputs.preset, "ballasted");
+        let (inputs, run) = base().point(&[(Variable::Input, &Value::Name("multi-strip".into()))]);
+        assert_eq!(run.unwrap().flat.mode, InputMode::MultiStrip);
+        assert_eq!((inputs.input, inputs.preset.as_str()), (InputMode::MultiStrip, "base"));
+        let (_, run) = base().point(&[(Variable::Preset, &Value::Name("tram".into()))]);
+        assert!(run.err().unwrap().contains("preset 'tram'"));
     }
 
     #[test]

@@ -6,6 +6,7 @@
 use super::StudyError;
 use super::grid::{Grid, Value, Variable};
 use super::point::{PointInputs, StudyBase};
+use crate::dynamics::params::ImpactPosition;
 use crate::dynamics::{Control, DynamicsError, RunSummary, simulate};
 use rayon::prelude::*;
 use std::sync::Mutex;
@@ -25,8 +26,21 @@ pub struct PointResult {
     pub index: usize,
     pub key: String,
     pub inputs: PointInputs,
-    /// The run's figures, or why the point could not be run.
+    /// The run's figures, or why the point could not be run. For an impact sweep, the run of the
+    /// position with the highest P1 (its position is `inputs.impact_at`).
     pub outcome: Result<RunSummary, String>,
+    pub sweep: Option<ImpactSweep>,
+}
+
+/// P1 over the impact positions of a sweep across one support span.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ImpactSweep {
+    pub positions: usize,
+    /// The lowest P1 of the positions, N, and where it landed (fraction of the span after a support).
+    pub p1_min: f64,
+    pub at_min: f64,
+    /// Where the highest P1 landed.
+    pub at_max: f64,
 }
 
 impl Study {
@@ -40,33 +54,64 @@ impl Study {
             .map(|a| a.variable)
             .zip(point.values.iter())
             .collect();
-        let (inputs, outcome) = evaluate(&self.base, &assignments, control)?;
+        let (inputs, outcome, sweep) = evaluate(&self.base, &assignments, control)?;
         Some(PointResult {
             index,
             key: point.key(&self.grid.axes),
             inputs,
             outcome,
+            sweep,
         })
     }
 }
 
-/// The run of one point of `base`: its inputs and its figures (or why it could not be run); None
-/// when the run was cancelled.
-pub fn evaluate(
-    base: &StudyBase,
-    assignments: &[(Variable, &Value)],
-    control: &Control,
-) -> Option<(PointInputs, Result<RunSummary, String>)> {
-    let (inputs, run) = base.point(assignments);
-    let outcome = match run {
-        Err(e) => Err(e),
-        Ok(run) => match simulate(&run.sim, &run.flat, run.speed, control) {
-            Ok(output) => Ok(output.summary),
-            Err(DynamicsError::Cancelled) => return None,
-            Err(e) => Err(e.to_string()),
-        },
+/// A point's inputs, figures (or why it could not be run) and impact sweep.
+pub type Evaluated = (PointInputs, Result<RunSummary, String>, Option<ImpactSweep>);
+
+/// The run of one point of `base`; None when the run was cancelled. With `base.impact_sweep` the point
+/// runs at that many positions across a span, 0, 1/n, …, (n − 1)/n after a support, and reports the
+/// one with the highest P1.
+pub fn evaluate(base: &StudyBase, assignments: &[(Variable, &Value)], control: &Control) -> Option<Evaluated> {
+    let (mut inputs, run) = base.point(assignments);
+    let run = match run {
+        Err(e) => return Some((inputs, Err(e), None)),
+        Ok(run) => run,
     };
-    Some((inputs, outcome))
+    let once = |sim: &crate::dynamics::Simulation| match simulate(sim, &run.flat, run.speed, control) {
+        Ok(output) => Some(Ok(output.summary)),
+        Err(DynamicsError::Cancelled) => None,
+        Err(e) => Some(Err(e.to_string())),
+    };
+    let Some(n) = base.impact_sweep else {
+        return Some((inputs, once(&run.sim)?, None));
+    };
+    let n = n.max(1);
+    let mut best: Option<(f64, RunSummary)> = None;
+    let mut lowest = (f64::INFINITY, 0.0);
+    for k in 0..n {
+        let fraction = k as f64 / n as f64;
+        let mut sim = run.sim.clone();
+        sim.run.impact_at = ImpactPosition::Fraction { fraction };
+        let summary = match once(&sim)? {
+            Ok(s) => s,
+            Err(e) => return Some((inputs, Err(format!("impact at {fraction} of the span: {e}")), None)),
+        };
+        if summary.p1 < lowest.0 {
+            lowest = (summary.p1, fraction);
+        }
+        if best.as_ref().is_none_or(|(_, b)| summary.p1 > b.p1) {
+            best = Some((fraction, summary));
+        }
+    }
+    let (at_max, summary) = best.expect("a sweep has at least one position");
+    inputs.impact_at = ImpactPosition::Fraction { fraction: at_max };
+    let sweep = ImpactSweep {
+        positions: n,
+        p1_min: lowest.0,
+        at_min: lowest.1,
+        at_max,
+    };
+    Some((inputs, Ok(summary), Some(sweep)))
 }
 
 /// Done/total, rate and time left of a running study, readable from any thread.
