@@ -57,6 +57,30 @@ fn dynamics_benches(c: &mut Criterion) {
             )
         })
     });
+    // The contact geometry in the run: the section under the moving contact point (with G from the
+    // profiles), and the multi-strip normal contact.
+    let mut follow = Simulation::default();
+    follow.contact.section = SectionRule::ContactPoint;
+    follow.contact.hertz = HertzCoefficient::Profiles;
+    let strips = FlatInput {
+        mode: InputMode::MultiStrip,
+        ..flat.clone()
+    };
+    for (name, sim, flat) in [
+        ("p1_run_200kmh_follow_contact", &follow, &flat),
+        ("p1_run_200kmh_multi_strip", &sim, &strips),
+    ] {
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                black_box(
+                    simulate(sim, flat, 200.0 / 3.6, &Control::default())
+                        .unwrap()
+                        .summary
+                        .p1,
+                )
+            })
+        });
+    }
     group.sample_size(50);
     for modes in [100, 200, 400] {
         let track = TrackParams {

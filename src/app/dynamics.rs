@@ -278,6 +278,12 @@ impl DynamicsWorkspace {
                     format!("{:.2} mrad", s.dip_angle * 1e3),
                     "Total equivalent dip angle of the flat",
                 );
+                row(
+                    "contact section moves",
+                    format!("{:.2} mm", s.contact_shift * 1e3),
+                    "Largest sideways move of the flat wheel's contact section over the flat",
+                );
+                row("Hertz coefficient G", format!("{:.3e} m/N^(2/3)", s.hertz_g), "");
                 row("degrees of freedom", s.dofs.to_string(), "");
                 row("steps", s.steps.to_string(), "");
                 row(

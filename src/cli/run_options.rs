@@ -196,7 +196,7 @@ pub struct Resolved {
 pub fn resolve(args: &RunArgs) -> anyhow::Result<Resolved> {
     let o = &args.options;
     let base = match &o.preset {
-        Some(path) => preset_by_name(&path.to_string_lossy())?,
+        Some(path) => Preset::find(&path.to_string_lossy())?,
         None => preset::default_dynamics(),
     };
     anyhow::ensure!(
@@ -254,22 +254,6 @@ pub fn simulation_of(preset: &Preset, o: &RunOptions) -> anyhow::Result<Simulati
     }
     validate::simulation(&sim).map_err(|e| anyhow::anyhow!("preset '{}': {e}", preset.name))?;
     Ok(sim)
-}
-
-/// A preset by the name of a shipped one (its file name without `.json`, e.g. crh3c-ballasted) or by
-/// its file.
-pub fn preset_by_name(name: &str) -> anyhow::Result<Preset> {
-    if std::path::Path::new(name).exists() {
-        return Ok(Preset::load(std::path::Path::new(name))?);
-    }
-    let shipped = preset::builtin()
-        .into_iter()
-        .zip(preset::BUILTIN.iter())
-        .find(|(_, (file, _))| std::path::Path::new(file).file_stem().is_some_and(|s| s == name));
-    match shipped {
-        Some((p, _)) => Ok(p),
-        None => Ok(Preset::load(std::path::Path::new(name))?),
-    }
 }
 
 /// The preset's flat with each flat option given on the command line in its place.

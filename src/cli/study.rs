@@ -1,8 +1,9 @@
 //! `wheelflat study`: runs over a grid of one or two parameters, in parallel, appended to a study file
 //! as they finish; a rerun computes only the points the file lacks, `--shard I/N` only its share.
 
-use super::run_options::{Resolved, RunArgs, preset_by_name, resolve, simulation_of};
+use super::run_options::{Resolved, RunArgs, resolve, simulation_of};
 use crate::dynamics::Control;
+use crate::io::preset::Preset;
 use crate::io::study_file::{Row, StudyDefinition, StudyTable, StudyWriter};
 use crate::studies::builtin::{self, Onset};
 use crate::studies::{Axis, FlatChoice, Grid, Progress, RunEnd, Shard, Study, StudyBase, Variable, run_points};
@@ -91,7 +92,7 @@ pub fn run(args: &StudyArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     let mut presets = Vec::new();
     for axis in grid.axes.iter().filter(|a| a.variable == Variable::Preset) {
         for name in &axis.values {
-            let preset = preset_by_name(&name.to_string())?;
+            let preset = Preset::find(&name.to_string())?;
             presets.push((name.to_string(), simulation_of(&preset, &args.run.options)?));
         }
     }

@@ -231,6 +231,21 @@ fn syntax(path: &Path, e: &serde_json::Error) -> PresetError {
 }
 
 /// The presets shipped in `presets/`, built into the binary so the preset menu works from anywhere.
+impl Preset {
+    /// A preset file, or a shipped preset by its file name without `.json` (e.g. `crh3c-ballasted`).
+    pub fn find(name: &str) -> Result<Preset, PresetError> {
+        let path = Path::new(name);
+        if !path.exists()
+            && let Some((file, text)) = BUILTIN
+                .iter()
+                .find(|(file, _)| Path::new(file).file_stem().is_some_and(|s| s == name))
+        {
+            return Ok(parse_shipped(file, text));
+        }
+        Preset::load(path)
+    }
+}
+
 pub fn builtin() -> Vec<Preset> {
     BUILTIN.iter().map(|(file, text)| parse_shipped(file, text)).collect()
 }
@@ -248,7 +263,7 @@ fn parse_shipped(file: &str, text: &str) -> Preset {
     Preset::parse(text, Path::new(file)).expect("shipped presets are valid")
 }
 
-pub const BUILTIN: [(&str, &str); 9] = [
+const BUILTIN: [(&str, &str); 9] = [
     ("presets/new-0.2mm.json", include_str!("../../presets/new-0.2mm.json")),
     ("presets/new-0.4mm.json", include_str!("../../presets/new-0.4mm.json")),
     ("presets/new-0.6mm.json", include_str!("../../presets/new-0.6mm.json")),
@@ -375,6 +390,18 @@ mod tests {
             Value::Object(map) => Value::Object(map.into_iter().map(|(k, v)| (k, normalised(v))).collect()),
             other => other,
         }
+    }
+
+    #[test]
+    fn presets_are_found_by_shipped_name_or_file() {
+        let p = Preset::find("crh3c-ballasted").unwrap();
+        assert_eq!(p.track.unwrap().name, TrackParams::ballasted().name);
+        let err = Preset::find("no-such-preset").unwrap_err().to_string();
+        assert!(err.contains("no-such-preset"), "{err}");
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("mine.json");
+        default_dynamics().save(&path).unwrap();
+        assert_eq!(Preset::find(path.to_str().unwrap()).unwrap(), default_dynamics());
     }
 
     #[test]

@@ -2,7 +2,10 @@
 //! solver's step, on top of the session's dynamics (from the last preset loaded), and how they become
 //! the engine's [`Simulation`] and [`FlatInput`] and the run's record.
 
-use crate::dynamics::{FlatInput, FlatSource, ImpactPosition, InputMode, Simulation, TrackParams, VehicleKind};
+use crate::dynamics::{
+    FlatInput, FlatSource, HertzCoefficient, ImpactPosition, InputMode, SectionRule, Simulation, TrackParams,
+    VehicleKind,
+};
 use crate::geometry::baselines::{Baseline, MODEL_NAMES};
 use crate::geometry::{FlatParams, FlatSurface};
 use crate::io::preset::Preset;
@@ -73,6 +76,9 @@ pub struct Setup {
     impact_fraction: f64,
     /// Lateral position of the section under the contact, mm.
     lateral_mm: f64,
+    /// The section follows the contact point of the profiles (else it is `lateral_mm`).
+    pub follow_contact: bool,
+    pub hertz: HertzCoefficient,
     dt_us: f64,
     /// Length of the modelled rails, m.
     track_length: f64,
@@ -92,6 +98,8 @@ impl Default for Setup {
             impact: ImpactChoice::Midspan,
             impact_fraction: 0.25,
             lateral_mm: 0.0,
+            follow_contact: false,
+            hertz: HertzCoefficient::Conical,
             dt_us: 0.0,
             track_length: 0.0,
             modes: 0,
@@ -119,6 +127,8 @@ impl Setup {
         self.track_length = b.track.length;
         self.modes = b.track.modes;
         self.after_impact_ms = s_to_ms(b.run.after_impact);
+        self.follow_contact = b.contact.section == SectionRule::ContactPoint;
+        self.hertz = b.contact.hertz;
         (self.impact, self.impact_fraction) = match b.run.impact_at {
             ImpactPosition::Support => (ImpactChoice::Support, self.impact_fraction),
             ImpactPosition::Midspan => (ImpactChoice::Midspan, self.impact_fraction),
@@ -141,6 +151,12 @@ impl Setup {
         sim.track = self.track_params();
         sim.solver.dt = us_to_s(self.dt_us);
         sim.run.after_impact = ms_to_s(self.after_impact_ms);
+        sim.contact.section = if self.follow_contact {
+            SectionRule::ContactPoint
+        } else {
+            SectionRule::Fixed
+        };
+        sim.contact.hertz = self.hertz;
         sim.run.impact_at = match self.impact {
             ImpactChoice::Support => ImpactPosition::Support,
             ImpactChoice::Midspan => ImpactPosition::Midspan,
@@ -269,21 +285,47 @@ impl Setup {
                             .on_hover_text(
                                 "The lowest point of the rotated profile on a flat rail: sharp edges pivot.",
                             );
+                        ui.radio_value(&mut self.mode, InputMode::MultiStrip, "multi-strip")
+                            .on_hover_text(
+                                "The normal contact spread over strips across the tread (profiles of the \
+                                 preset), each with its own section's radius deviation.",
+                            );
                     })
                     .response
                 });
                 row(
                     ui,
                     "Lateral section",
-                    "Lateral position of the section under the contact (0: the centre section).",
+                    "The section under the contact: fixed (0: the centre section), or the one under the \
+                     contact point of the wheel and rail profiles, which jumps sideways over the flat.",
                     |ui| {
-                        let range = 0.0..=m_to_mm(half_width).max(0.0);
-                        ui.add(
-                            DragValue::new(&mut self.lateral_mm)
-                                .range(range)
-                                .speed(0.1)
-                                .suffix(" mm"),
-                        )
+                        ui.horizontal(|ui| {
+                            ui.checkbox(&mut self.follow_contact, "follow the contact point");
+                            if !self.follow_contact {
+                                let range = 0.0..=m_to_mm(half_width).max(0.0);
+                                ui.add(
+                                    DragValue::new(&mut self.lateral_mm)
+                                        .range(range)
+                                        .speed(0.1)
+                                        .suffix(" mm"),
+                                );
+                            }
+                        })
+                        .response
+                    },
+                );
+                row(
+                    ui,
+                    "Hertz coefficient",
+                    "Zhai's formulas, or Hertz's elliptical contact from the profiles' curvatures at the \
+                     contact point (it follows the contact point when the section does).",
+                    |ui| {
+                        ui.horizontal(|ui| {
+                            ui.radio_value(&mut self.hertz, HertzCoefficient::Conical, "conical");
+                            ui.radio_value(&mut self.hertz, HertzCoefficient::Worn, "worn");
+                            ui.radio_value(&mut self.hertz, HertzCoefficient::Profiles, "from the profiles");
+                        })
+                        .response
                     },
                 );
                 row(
