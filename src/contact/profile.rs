@@ -18,6 +18,8 @@ pub struct Profile {
     pub kind: ProfileKind,
     start: f64,
     step: f64,
+    /// 1/step, for the contact search's hot path.
+    inv_step: f64,
     z: Vec<f64>,
     /// Spline second derivatives at the grid points.
     m: Vec<f64>,
@@ -77,6 +79,7 @@ impl Profile {
             kind,
             start,
             step,
+            inv_step: 1.0 / step,
             z,
             m,
         }
@@ -97,9 +100,17 @@ impl Profile {
         spline_segment(y0, self.step, self.z[i], self.z[i + 1], self.m[i], self.m[i + 1], y)
     }
 
-    /// z at y.
+    /// z at y: the value of [`Self::eval`] without its derivatives and divisions (the contact search
+    /// evaluates it some thousand times a search).
+    #[inline]
     pub fn z(&self, y: f64) -> f64 {
-        self.eval(y).0
+        let last = self.z.len() - 2;
+        let t = (y - self.start) * self.inv_step;
+        let i = if t <= 0.0 { 0 } else { (t as usize).min(last) };
+        let b = t - i as f64;
+        let a = 1.0 - b;
+        let h2_6 = self.step * self.step * (1.0 / 6.0);
+        a * self.z[i] + b * self.z[i + 1] + ((a * a * a - a) * self.m[i] + (b * b * b - b) * self.m[i + 1]) * h2_6
     }
 
     /// The grid points (y, z), m.
@@ -170,6 +181,11 @@ mod tests {
             assert!((z - (w - r)).abs() < 1e-10, "{y}: {z}");
             assert!((dz + y / w).abs() < 1e-7, "{y}: {dz}");
             assert!((d2z + r * r / (w * w * w)).abs() < 1e-3 / r, "{y}: {d2z}");
+        }
+        // The fast value is the spline's, on the grid, between its points and beyond its ends.
+        for k in -30..=230 {
+            let y = -0.02 + 0.04 * k as f64 / 200.0 + 1.3e-5;
+            assert!((p.z(y) - p.eval(y).0).abs() < 1e-15, "{y}");
         }
     }
 

@@ -58,6 +58,8 @@ pub struct Model {
     mode_terms: Vec<[f64; 3]>,
     /// Maxwell elements: connection index, current force, damping.
     maxwell: Vec<(usize, f64, f64, f64)>,
+    /// exp(−dt·k/c) of each Maxwell element for the step `dt` it was computed for.
+    maxwell_decay: (f64, Vec<f64>),
     wheel_shapes: Vec<f64>,
     modal_force: Vec<f64>,
     support_u: Vec<f64>,
@@ -170,6 +172,7 @@ impl Model {
             watched_support,
             mode_terms,
             maxwell,
+            maxwell_decay: (f64::NAN, Vec::new()),
             wheel_shapes: vec![0.0; wheels * n],
             modal_force: vec![0.0; n],
             support_u: vec![0.0; count],
@@ -339,10 +342,12 @@ impl System for Model {
 
     fn after_step(&mut self, dt: f64, _x: &[f64], v: &[f64]) {
         // dF/dt = k·(v_rel − F/c), advanced exactly for v_rel held over the step (stable for any step).
-        for m in &mut self.maxwell {
+        if self.maxwell_decay.0 != dt {
+            self.maxwell_decay = (dt, self.maxwell.iter().map(|m| (-dt * m.2 / m.3).exp()).collect());
+        }
+        for (m, &decay) in self.maxwell.iter_mut().zip(&self.maxwell_decay.1) {
             let c = &self.vehicle.connections[m.0];
             let rate = c.upper.eval(v) - c.lower.eval(v);
-            let decay = (-dt * m.2 / m.3).exp();
             m.1 = m.1 * decay + m.3 * rate * (1.0 - decay);
         }
     }
