@@ -29,10 +29,12 @@ pub struct RunRequest {
 }
 
 impl RunRequest {
-    /// The run of a study point, of a study over `setup` (whose impact position the point's replaces).
+    /// The run of a study point, of a study over `setup` (whose impact position and input mode the
+    /// point's replace).
     pub fn of_point(setup: &RunSetup, point: &PointInputs) -> Self {
         let mut setup = setup.clone();
         setup.sim.run.impact_at = point.impact_at;
+        setup.mode = point.input;
         Self {
             setup,
             speed_kmh: point.speed_kmh,
@@ -75,12 +77,15 @@ mod tests {
             gamma_requested: None,
             model: "new".into(),
             impact_at: ImpactPosition::Support,
+            input: InputMode::Trajectory,
+            preset: "explorer".into(),
         };
         let setup = RunSetup::default();
         let request = RunRequest::of_point(&setup, &point);
         assert_eq!(request.flat, FlatChoice::Current);
         assert_eq!((request.speed_kmh, request.params), (160.0, point.params));
         assert_eq!(request.setup.sim.run.impact_at, ImpactPosition::Support);
+        assert_eq!(request.setup.mode, InputMode::Trajectory);
         assert_ne!(setup.sim.run.impact_at, ImpactPosition::Support);
         let model = |m: &str| {
             RunRequest::of_point(

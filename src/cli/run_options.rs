@@ -2,8 +2,8 @@
 //! with the command line's changes, and the flat on the wheel.
 
 use super::{FlatArgs, ShapeArgs};
-use crate::dynamics::params::ImpactPosition;
-use crate::dynamics::{FlatInput, InputMode, validate};
+use crate::dynamics::params::{HertzCoefficient, ImpactPosition, SectionRule};
+use crate::dynamics::{FlatInput, InputMode, Simulation, validate};
 use crate::geometry::{FlatParams, FlatSurface};
 use crate::io::preset::{self, Preset};
 use crate::io::run_record::{FlatRecord, RunInputs};
@@ -25,9 +25,10 @@ pub struct RunArgs {
 
 #[derive(Debug, Clone, Args)]
 pub struct RunOptions {
-    /// A wheelflat preset with the flat and the dynamics (version 1 files take the default dynamics);
-    /// without it, the shipped CRH3C on slab track with the edge-worn 0.6 mm flat.
-    #[arg(long, value_name = "FILE")]
+    /// A wheelflat preset with the flat and the dynamics (version 1 files take the default dynamics),
+    /// by file or by a shipped preset's name (crh3c-slab, crh3c-ballasted, single-wheelset, …); without
+    /// it, the shipped CRH3C on slab track with the edge-worn 0.6 mm flat.
+    #[arg(long, value_name = "FILE|NAME")]
     pub preset: Option<PathBuf>,
     /// Running speed, km/h (120: the CRH3C's speed limit for 0.5–1 mm flats, the paper's Table 4).
     #[arg(
@@ -51,7 +52,8 @@ pub struct RunOptions {
     #[arg(long, value_name = "FILE")]
     pub surface: Option<PathBuf>,
     /// How the flat enters the contact: the radius deviation of the section under the contact (the
-    /// paper's), or the wheel centre's trajectory over a rigid rail from the geometry.
+    /// paper's), the wheel centre's trajectory over a rigid rail from the geometry, or a normal contact
+    /// spread over strips across the tread, each with its own section's radius deviation.
     #[arg(long, value_enum, default_value_t = Input::RadiusDeviation)]
     pub input: Input,
     /// Where the wheel lands: support, midspan, or a fraction of the span after a support (0 … 1);
@@ -62,14 +64,35 @@ pub struct RunOptions {
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub dt: Option<f64>,
     /// Lateral offset of the section under the contact from the centre section, mm [0].
-    #[arg(long = "section-mm", value_name = "Y", allow_negative_numbers = true)]
+    #[arg(
+        long = "section-mm",
+        value_name = "Y",
+        allow_negative_numbers = true,
+        conflicts_with = "follow_contact"
+    )]
     pub section_mm: Option<f64>,
+    /// The section under the contact point as the contact geometry of the profiles finds it at every
+    /// position over the flat (the contact may jump sideways); default the preset's contact.section.
+    #[arg(long = "follow-contact")]
+    pub follow_contact: bool,
+    /// Hertz coefficient: conical or worn (Zhai's formulas), profiles (from the profiles' curvatures at
+    /// the contact point), or a value in m/N^(2/3); default the preset's contact.hertz.
+    #[arg(long, value_name = "G", value_parser = parse_hertz)]
+    pub hertz: Option<HertzCoefficient>,
+    /// Wheel profile for the options that use the contact geometry: LMA, LMB10, S1002 or a file;
+    /// default the preset's contact.profiles.wheel.
+    #[arg(long, value_name = "NAME|FILE")]
+    pub wheel: Option<String>,
+    /// Rail profile: CHN60, 60E1 or a file; default the preset's contact.profiles.rail.
+    #[arg(long, value_name = "NAME|FILE")]
+    pub rail: Option<String>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum Input {
     RadiusDeviation,
     Trajectory,
+    MultiStrip,
 }
 
 impl From<Input> for InputMode {
@@ -77,6 +100,7 @@ impl From<Input> for InputMode {
         match input {
             Input::RadiusDeviation => InputMode::RadiusDeviation,
             Input::Trajectory => InputMode::Trajectory,
+            Input::MultiStrip => InputMode::MultiStrip,
         }
     }
 }
@@ -130,6 +154,20 @@ fn preset_defaults(cmd: clap::Command) -> clap::Command {
     })
 }
 
+fn parse_hertz(text: &str) -> Result<HertzCoefficient, String> {
+    match text {
+        "conical" => Ok(HertzCoefficient::Conical),
+        "worn" => Ok(HertzCoefficient::Worn),
+        "profiles" => Ok(HertzCoefficient::Profiles),
+        _ => match text.parse::<f64>() {
+            Ok(g) if g.is_finite() && g > 0.0 => Ok(HertzCoefficient::Value { g }),
+            _ => Err(format!(
+                "'{text}' is not conical, worn, profiles or a positive coefficient in m/N^(2/3)"
+            )),
+        },
+    }
+}
+
 fn parse_impact_at(text: &str) -> Result<ImpactPosition, String> {
     match text {
         "support" => Ok(ImpactPosition::Support),
@@ -158,7 +196,7 @@ pub struct Resolved {
 pub fn resolve(args: &RunArgs) -> anyhow::Result<Resolved> {
     let o = &args.options;
     let base = match &o.preset {
-        Some(path) => Preset::load(path)?,
+        Some(path) => Preset::find(&path.to_string_lossy())?,
         None => preset::default_dynamics(),
     };
     anyhow::ensure!(
@@ -167,14 +205,7 @@ pub fn resolve(args: &RunArgs) -> anyhow::Result<Resolved> {
         o.speed_kmh,
         mps_to_kmh(validate::MAX_SPEED)
     );
-    let mut sim = base.simulation();
-    if let Some(dt) = o.dt {
-        sim.solver.dt = dt;
-    }
-    if let Some(at) = o.impact_at {
-        sim.run.impact_at = at;
-    }
-    validate::simulation(&sim)?;
+    let sim = simulation_of(&base, o)?;
     let params = flat_params(&base.params(), args);
     let section_mm = o.section_mm.unwrap_or(0.0);
     anyhow::ensure!(
@@ -198,6 +229,31 @@ pub fn resolve(args: &RunArgs) -> anyhow::Result<Resolved> {
         lateral_offset: mm_to_m(section_mm),
     };
     Ok(Resolved { inputs, flat, choice })
+}
+
+/// The simulation of `preset` with the command line's run options in its place.
+pub fn simulation_of(preset: &Preset, o: &RunOptions) -> anyhow::Result<Simulation> {
+    let mut sim = preset.simulation();
+    if let Some(dt) = o.dt {
+        sim.solver.dt = dt;
+    }
+    if let Some(at) = o.impact_at {
+        sim.run.impact_at = at;
+    }
+    if o.follow_contact {
+        sim.contact.section = SectionRule::ContactPoint;
+    }
+    if let Some(g) = o.hertz {
+        sim.contact.hertz = g;
+    }
+    if let Some(wheel) = &o.wheel {
+        sim.contact.profiles.wheel = wheel.clone();
+    }
+    if let Some(rail) = &o.rail {
+        sim.contact.profiles.rail = rail.clone();
+    }
+    validate::simulation(&sim).map_err(|e| anyhow::anyhow!("preset '{}': {e}", preset.name))?;
+    Ok(sim)
 }
 
 /// The preset's flat with each flat option given on the command line in its place.

@@ -58,6 +58,8 @@ pub struct Model {
     mode_terms: Vec<[f64; 3]>,
     /// Maxwell elements: connection index, current force, damping.
     maxwell: Vec<(usize, f64, f64, f64)>,
+    /// exp(−dt·k/c) of each Maxwell element for the step `dt` it was computed for.
+    maxwell_decay: (f64, Vec<f64>),
     wheel_shapes: Vec<f64>,
     modal_force: Vec<f64>,
     support_u: Vec<f64>,
@@ -69,6 +71,8 @@ pub struct Model {
     pub wheel_force: Vec<f64>,
     pub wheel_rail_displacement: Vec<f64>,
     pub flat_input: f64,
+    /// Tread coordinate at the flat wheel's contact, m.
+    pub flat_s: f64,
     pub pad_force: f64,
 }
 
@@ -168,6 +172,7 @@ impl Model {
             watched_support,
             mode_terms,
             maxwell,
+            maxwell_decay: (f64::NAN, Vec::new()),
             wheel_shapes: vec![0.0; wheels * n],
             modal_force: vec![0.0; n],
             support_u: vec![0.0; count],
@@ -177,6 +182,7 @@ impl Model {
             wheel_force: vec![0.0; wheels],
             wheel_rail_displacement: vec![0.0; wheels],
             flat_input: 0.0,
+            flat_s: 0.0,
             pad_force: 0.0,
         }
     }
@@ -261,6 +267,7 @@ impl System for Model {
             c.lower.apply(force, a);
         }
         self.update_wheel_shapes(t);
+        self.flat_s = self.flat.as_ref().map_or(0.0, |f| f.s0 + self.speed * t);
         self.flat_input = self.flat_input_at(t);
         let (kp, cp) = (self.pad.stiffness, self.pad.damping);
         let nl = self.layout.layers;
@@ -304,11 +311,14 @@ impl System for Model {
                 }
                 let shape = &self.wheel_shapes[w * n..(w + 1) * n];
                 let (u, _) = dot2(shape, q, q);
-                let e = match &self.flat {
-                    Some(f) if f.wheel == w => self.flat_input,
-                    _ => 0.0,
+                let delta = wheel.point.eval(x) - u;
+                let p = match &self.flat {
+                    Some(f) if f.wheel == w => {
+                        f.excitation
+                            .force(delta, self.flat_s, self.hertz_g, self.residual_flexibility)
+                    }
+                    _ => hertz::force_in_series(delta, self.hertz_g, self.residual_flexibility),
                 };
-                let p = hertz::force_in_series(wheel.point.eval(x) - u - e, self.hertz_g, self.residual_flexibility);
                 self.wheel_force[w] = p;
                 self.wheel_rail_displacement[w] = u + self.residual_flexibility * p;
                 wheel.point.apply(-p, a);
@@ -332,10 +342,12 @@ impl System for Model {
 
     fn after_step(&mut self, dt: f64, _x: &[f64], v: &[f64]) {
         // dF/dt = k·(v_rel − F/c), advanced exactly for v_rel held over the step (stable for any step).
-        for m in &mut self.maxwell {
+        if self.maxwell_decay.0 != dt {
+            self.maxwell_decay = (dt, self.maxwell.iter().map(|m| (-dt * m.2 / m.3).exp()).collect());
+        }
+        for (m, &decay) in self.maxwell.iter_mut().zip(&self.maxwell_decay.1) {
             let c = &self.vehicle.connections[m.0];
             let rate = c.upper.eval(v) - c.lower.eval(v);
-            let decay = (-dt * m.2 / m.3).exp();
             m.1 = m.1 * decay + m.3 * rate * (1.0 - decay);
         }
     }

@@ -126,6 +126,9 @@ impl LiveInputs {
             mode: self.mode,
             lateral_offset: self.lateral_offset,
             speed: kmh_to_mps(self.speed_kmh),
+            presets: Vec::new(),
+            preset_name: "explorer".into(),
+            impact_sweep: None,
         }
     }
 
@@ -479,7 +482,7 @@ mod tests {
         let base = quick().base();
         for p in &f.curves[0] {
             let speed = Value::Number(p.speed_kmh);
-            let (_, run) =
+            let (_, run, _) =
                 super::super::runner::evaluate(&base, &[(Variable::SpeedKmh, &speed)], &Control::default()).unwrap();
             let run = run.unwrap();
             assert_eq!(p.outcome, Ok((run.p1, run.static_load)), "at {} km/h", p.speed_kmh);
