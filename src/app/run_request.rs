@@ -30,9 +30,12 @@ pub struct RunRequest {
 
 impl RunRequest {
     /// The run of a study point, of a study over `setup` (whose impact position and input mode the
-    /// point's replace).
-    pub fn of_point(setup: &RunSetup, point: &PointInputs) -> Self {
+    /// point's replace, and whose simulation the point's preset, one of `presets`, replaces).
+    pub fn of_point(setup: &RunSetup, presets: &[(String, Simulation)], point: &PointInputs) -> Self {
         let mut setup = setup.clone();
+        if let Some((_, sim)) = presets.iter().find(|(name, _)| *name == point.preset) {
+            setup.sim = sim.clone();
+        }
         setup.sim.run.impact_at = point.impact_at;
         setup.mode = point.input;
         Self {
@@ -81,7 +84,7 @@ mod tests {
             preset: "explorer".into(),
         };
         let setup = RunSetup::default();
-        let request = RunRequest::of_point(&setup, &point);
+        let request = RunRequest::of_point(&setup, &[], &point);
         assert_eq!(request.flat, FlatChoice::Current);
         assert_eq!((request.speed_kmh, request.params), (160.0, point.params));
         assert_eq!(request.setup.sim.run.impact_at, ImpactPosition::Support);
@@ -90,6 +93,7 @@ mod tests {
         let model = |m: &str| {
             RunRequest::of_point(
                 &setup,
+                &[],
                 &PointInputs {
                     model: m.into(),
                     ..point.clone()
@@ -98,6 +102,21 @@ mod tests {
             .flat
         };
         assert_eq!(model("haversine"), FlatChoice::Model("haversine"));
+        // A point of a preset axis runs on that preset's simulation.
+        let ballasted = Simulation {
+            track: crate::dynamics::TrackParams::ballasted(),
+            ..Simulation::default()
+        };
+        let on_preset = RunRequest::of_point(
+            &setup,
+            &[("crh3c-ballasted".into(), ballasted.clone())],
+            &PointInputs {
+                preset: "crh3c-ballasted".into(),
+                ..point.clone()
+            },
+        );
+        assert_eq!(on_preset.setup.sim.track, ballasted.track);
+        assert_eq!(on_preset.setup.sim.run.impact_at, ImpactPosition::Support);
         assert_eq!(model("surface"), FlatChoice::Reconstruction);
         assert_eq!(model("none"), FlatChoice::None);
         assert_eq!(model("flat"), FlatChoice::Current);

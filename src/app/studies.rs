@@ -16,7 +16,7 @@ use crate::io::preset::Preset;
 use crate::io::run_record::{FlatRecord, RunInputs};
 use crate::io::study_figure::{Layout, VALUE_COLUMNS, study_figure, study_figure_indexed};
 use crate::io::study_file::{Row, StudyDefinition, StudyTable};
-use crate::studies::{Axis, FlatChoice, Grid, PointInputs, Progress, RunEnd, Study, StudyBase, run_points};
+use crate::studies::{Axis, FlatChoice, Grid, PointInputs, Progress, RunEnd, Study, StudyBase, Variable, run_points};
 use crate::units::kmh_to_mps;
 use egui::RichText;
 use egui_plot::PlotPoint;
@@ -31,6 +31,8 @@ struct Running {
     points: Arc<Mutex<Vec<Option<PointInputs>>>>,
     /// What every point runs on.
     setup: RunSetup,
+    /// The simulations a `preset` axis names.
+    presets: Vec<(String, crate::dynamics::Simulation)>,
     progress: Arc<Progress>,
 }
 
@@ -76,6 +78,13 @@ impl StudiesWorkspace {
             .collect::<Result<Vec<_>, _>>()
             .map_err(|e| e.to_string())?;
         let grid = Grid::new(axes).map_err(|e| e.to_string())?;
+        let mut presets = Vec::new();
+        for axis in grid.axes.iter().filter(|a| a.variable == Variable::Preset) {
+            for name in &axis.values {
+                let preset = Preset::find(&name.to_string()).map_err(|e| e.to_string())?;
+                presets.push((name.to_string(), preset.simulation()));
+            }
+        }
         let sim = session.simulation.clone();
         let base = StudyBase {
             sim: sim.clone(),
@@ -84,7 +93,7 @@ impl StudiesWorkspace {
             mode: Default::default(),
             lateral_offset: 0.0,
             speed: kmh_to_mps(self.speed_kmh),
-            presets: Vec::new(),
+            presets,
             preset_name: "explorer".into(),
             impact_sweep: None,
         };
@@ -124,6 +133,7 @@ impl StudiesWorkspace {
             mode: study.base.mode,
             lateral_offset: study.base.lateral_offset,
         };
+        let study_presets = study.base.presets.clone();
         let progress = Arc::new(Progress::default());
         progress.start(0, study.grid.len());
         let (sink_rows, sink_points, worker_progress) = (Arc::clone(&rows), Arc::clone(&points), Arc::clone(&progress));
@@ -149,11 +159,13 @@ impl StudiesWorkspace {
             })
             .map_err(|e| e.to_string())
         });
+        let presets = study_presets;
         self.current = Some(Running {
             definition,
             rows,
             points,
             setup,
+            presets,
             progress,
         });
         self.status = "running".into();
@@ -213,7 +225,7 @@ impl StudiesWorkspace {
         }
         let points = c.points.lock().unwrap_or_else(|e| e.into_inner());
         let point = points.get(best?.1)?.as_ref()?;
-        Some(RunRequest::of_point(&c.setup, point))
+        Some(RunRequest::of_point(&c.setup, &c.presets, point))
     }
 
     fn setup_ui(&mut self, ui: &mut egui::Ui, session: &mut Session) {
@@ -221,17 +233,26 @@ impl StudiesWorkspace {
             let first = ui.label("Vary");
             ui.text_edit_singleline(&mut self.first)
                 .labelled_by(first.id)
-                .on_hover_text("NAME=START:STOP:STEP or NAME=v1,v2,…: speed-kmh, depth-mm, alpha, beta, gamma, gamma-frac, impact-at, model");
+                .on_hover_text(
+                    "NAME=START:STOP:STEP or NAME=v1,v2,…: speed-kmh, depth-mm, alpha, beta, gamma, gamma-frac, \
+                     impact-at, model, input (radius-deviation, trajectory, multi-strip), preset (a shipped \
+                     preset's name or a preset file)",
+                );
             ui.end_row();
             let second = ui.label("and (optional)");
             ui.text_edit_singleline(&mut self.second).labelled_by(second.id);
             ui.end_row();
             let speed = ui.label("Speed when not varied");
-            ui.add(egui::DragValue::new(&mut self.speed_kmh).range(1.0..=500.0).suffix(" km/h"))
-                .labelled_by(speed.id);
+            ui.add(
+                egui::DragValue::new(&mut self.speed_kmh)
+                    .range(1.0..=500.0)
+                    .suffix(" km/h"),
+            )
+            .labelled_by(speed.id);
             ui.end_row();
             let threads = ui.label("Threads (0: all cores)");
-            ui.add(egui::DragValue::new(&mut self.threads).range(0..=256)).labelled_by(threads.id);
+            ui.add(egui::DragValue::new(&mut self.threads).range(0..=256))
+                .labelled_by(threads.id);
             ui.end_row();
         });
         ui.horizontal(|ui| {

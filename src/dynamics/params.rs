@@ -498,6 +498,11 @@ pub struct RunParams {
     pub p2_cutoff_hz: f64,
     /// Keep every n-th step in the time histories (1: every step).
     pub record_every: usize,
+    /// End the integration this long after the flat's trailing end has passed (s), earlier than
+    /// `after_impact`, leaving everything else as it is: the same run cut short, for figures such as P1
+    /// that come within a few ms of the landing.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stop_after: Option<f64>,
 }
 
 impl Default for RunParams {
@@ -510,6 +515,7 @@ impl Default for RunParams {
             flat_side: Side::Right,
             p2_cutoff_hz: 100.0,
             record_every: 1,
+            stop_after: None,
         }
     }
 }

@@ -195,7 +195,8 @@ pub fn simulate(sim: &Simulation, flat: &FlatInput, speed: f64, control: &Contro
     let column = sim.track.support_static_stiffness();
     let eq = equilibrium(&model, column)?;
     let dt = sim.solver.dt;
-    let steps = (placement.t_end / dt).ceil() as usize;
+    let cut_short = sim.run.stop_after.map_or(0.0, |s| (sim.run.after_impact - s).max(0.0));
+    let steps = ((placement.t_end - cut_short) / dt).ceil() as usize;
     let every = sim.run.record_every.max(1);
     let mut h = Histories::with_capacity(&model, steps / every + 2);
     let mut z = Zhai::new(sim.solver.psi, sim.solver.phi, dt, eq.x, eq.v);

@@ -154,6 +154,9 @@ pub fn run(r: &RunParams, vehicle: &VehicleParams) -> Checked {
     impact_at(r.impact_at)?;
     count(p, "flat_wheelset", r.flat_wheelset, 0, vehicle.wheelsets() - 1)?;
     check_positive(p, "p2_cutoff_hz", r.p2_cutoff_hz, "Hz")?;
+    if let Some(stop) = r.stop_after {
+        non_negative(p, "stop_after", stop, "s")?;
+    }
     count(p, "record_every", r.record_every, 1, usize::MAX)
 }
 

@@ -116,11 +116,19 @@ impl LiveFigures {
     }
 }
 
+/// How long a live run goes on after the flat's trailing end has passed, s: long enough for the landing
+/// impact (P1) and the contact loss before it, which come within a few ms, not for the decay the Dynamics
+/// tab shows. It is the full run cut short (`run.stop_after`), step for step the same, so its P1 is
+/// `wheelflat simulate`'s exactly; it saves 40 % of a 200 km/h run.
+pub const LIVE_AFTER_IMPACT: f64 = 8e-3;
+
 impl LiveInputs {
     /// The study every live figure is a point of.
     fn base(&self) -> StudyBase {
+        let mut sim = self.sim.clone();
+        sim.run.stop_after = Some(LIVE_AFTER_IMPACT);
         StudyBase {
-            sim: self.sim.clone(),
+            sim,
             params: self.params,
             flat: FlatChoice::Model,
             mode: self.mode,
@@ -426,6 +434,27 @@ mod tests {
             lateral_offset: 0.0,
             speed_kmh: 120.0,
             curve_kmh: vec![60.0, 120.0, 180.0],
+        }
+    }
+
+    #[test]
+    fn the_shortened_run_has_the_full_runs_p1_and_contact_loss_at_every_curve_speed() {
+        // The default preset's vehicle and track, its full 20 ms after the impact, the edge-worn flat.
+        let mut inputs = quick();
+        inputs.sim = Simulation::default();
+        for v in [20.0, 100.0, 200.0, 300.0, 400.0] {
+            inputs.speed_kmh = v;
+            let live = readout(&inputs, &Control::default()).unwrap().unwrap().summary;
+            let flat = crate::dynamics::FlatInput {
+                source: FlatChoice::Model.source(&inputs.params).unwrap(),
+                mode: inputs.mode,
+                lateral_offset: 0.0,
+            };
+            let full = simulate(&inputs.sim, &flat, kmh_to_mps(v), &Control::default())
+                .unwrap()
+                .summary;
+            assert_eq!((live.p1, live.contact_loss), (full.p1, full.contact_loss), "{v} km/h");
+            assert!(live.steps < full.steps, "{v} km/h");
         }
     }
 
