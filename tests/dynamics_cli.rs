@@ -125,6 +125,26 @@ fn bad_input_is_one_clear_line() {
     let missing = dir.path().join("none.csv");
     assert!(fails(&["simulate", "--surface", missing.to_str().unwrap()]).contains("none.csv"));
 
+    // A broken wheel profile for the contact geometry names the field, the file and the line.
+    let profile = dir.path().join("wheel.csv");
+    std::fs::write(
+        &profile,
+        "-60,28
+-50,12
+-40,flat
+0,0
+30,-0.75
+",
+    )
+    .unwrap();
+    let message = fails(&["simulate", "--follow-contact", "--wheel", profile.to_str().unwrap()]);
+    assert!(
+        message.contains("contact.profiles.wheel") && message.contains("wheel.csv") && message.contains("line 3"),
+        "{message}"
+    );
+    assert!(fails(&["simulate", "--input", "multi-strip", "--rail", "UIC54"]).contains("contact.profiles.rail"));
+    assert!(fails(&["simulate", "--hertz", "soft"]).contains("'soft' is not conical, worn, profiles"));
+
     // A preset with an unknown field inside a dynamics object names it and its line.
     let text = std::fs::read_to_string("presets/crh3c-slab.json").unwrap();
     let typo = text.replacen("\"primary_stiffness\"", "\"primary_stifness\"", 1);

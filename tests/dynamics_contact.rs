@@ -74,20 +74,9 @@ fn the_moving_section_jumps_where_the_contact_search_jumps_and_never_lifts_more(
     let (start, end) = (jump.jump_start_step.unwrap(), jump.jump_end_step.unwrap());
     let (x_start, x_end) = (jump.steps[start].position, jump.steps[end].position);
 
-    let clearance = Clearance::new(
-        &ws,
-        &track,
-        0.0,
-        0.25e-3,
-        1e-3,
-        &SearchOptions::default(),
-        &Elastic::default(),
-    )
-    .unwrap();
+    let clearance = Clearance::new(&ws, &track, 0.0, 0.25e-3, 1e-3, &SearchOptions::default(), None).unwrap();
     let across = Across {
-        clearance: &clearance,
-        section: SectionRule::ContactPoint,
-        tolerance: options.tolerance,
+        following: Some((&clearance, options.tolerance)),
         follow_hertz: false,
         strips: None,
     };
@@ -187,9 +176,7 @@ fn strips_on_a_quadratic_gap_follow_hertz_and_converge_with_their_width() {
         let c = quadratic(2.0, width, (0.03 / width) as usize);
         let k = wheelflat::dynamics::profiles::strip_stiffness(&c, g, p0);
         let across = Across {
-            clearance: &c,
-            section: SectionRule::Fixed,
-            tolerance: 10e-6,
+            following: None,
             follow_hertz: false,
             strips: Some((&c, k)),
         };

@@ -197,6 +197,12 @@ fn bad_study_options_say_what_is_wrong() {
         ),
         (vec!["--vary", "speed-kmh=10:20:0"], "step 0 must be positive"),
         (vec!["--vary", "gamma=0.5,x"], "'x' is not a number"),
+        (vec!["--vary", "input=radial"], "input 'radial' is not radius-deviation"),
+        (
+            vec!["--vary", "input=0:1:0.5"],
+            "input takes a list of names, not a range",
+        ),
+        (vec!["--vary", "preset=no-such-preset"], "no-such-preset"),
         (vec![], "at least one parameter"),
         (
             vec!["--vary", "beta=1,2", "--vary", "alpha=1,2", "--vary", "gamma=0"],

@@ -21,7 +21,7 @@ pub struct Clearance {
     /// Gap to the rail in the contact pose, m: 0 at the contact point, ≥ 0 elsewhere.
     pub gap: Vec<f64>,
     /// The Hertz coefficient G if the wheel touched at the point, m/N^(2/3) (None where the pair is not
-    /// Hertzian there).
+    /// Hertzian there, or not asked for).
     pub hertz: Vec<Option<f64>>,
     /// Index of the contact point.
     pub contact: usize,
@@ -29,7 +29,8 @@ pub struct Clearance {
 
 impl Clearance {
     /// The grid at `step` over the wheel points around the contact whose gap stays below `gap_limit`,
-    /// for the wheelset at lateral displacement `lateral`.
+    /// for the wheelset at lateral displacement `lateral`; with `elastic`, the Hertz coefficient at each
+    /// point too.
     pub fn new(
         wheelset: &Wheelset,
         track: &Track,
@@ -37,7 +38,7 @@ impl Clearance {
         step: f64,
         gap_limit: f64,
         search: &SearchOptions,
-        elastic: &Elastic,
+        elastic: Option<&Elastic>,
     ) -> Result<Self, ContactError> {
         check_range("clearance step", step, 1e-5, 5e-3, "1e-5 … 5e-3 m")?;
         check_range("clearance gap limit", gap_limit, 1e-6, 0.02, "1e-6 … 0.02 m")?;
@@ -45,41 +46,51 @@ impl Clearance {
         let y0 = nominal.right.wheel_y;
         let (lo, hi) = wheelset.right.range();
         let lo = lo + search.back_margin;
-        let gap_at = |y: f64| right_point_in_pose(wheelset, track, &nominal, y).gap_above_minimum;
         // Walk outward from the contact point while the gap stays within the limit (and the profile lasts).
-        let reach = |direction: f64| {
-            let mut k = 0usize;
+        let walk = |direction: f64| {
+            let mut found = Vec::new();
             loop {
-                let y = y0 + direction * step * (k + 1) as f64;
-                if y < lo || y > hi || gap_at(y) > gap_limit {
-                    return k;
+                let y = y0 + direction * step * (found.len() + 1) as f64;
+                if y < lo || y > hi {
+                    return found;
                 }
-                k += 1;
+                let c = right_point_in_pose(wheelset, track, &nominal, y);
+                if c.gap_above_minimum > gap_limit {
+                    return found;
+                }
+                found.push(c);
             }
         };
-        let (below, above) = (reach(-1.0), reach(1.0));
-        let (mut gap, mut hertz) = (Vec::new(), Vec::new());
-        for k in 0..=below + above {
-            let y = y0 + step * (k as f64 - below as f64);
-            let c = right_point_in_pose(wheelset, track, &nominal, y);
-            gap.push(c.gap_above_minimum.max(0.0));
-            hertz.push(
-                coefficient(
-                    c.wheel_rolling_curvature,
-                    c.wheel_lateral_curvature,
-                    c.rail_lateral_curvature,
-                    elastic,
-                )
-                .ok(),
-            );
-        }
-        gap[below] = 0.0;
+        let (below, above) = (walk(-1.0), walk(1.0));
+        let contact = below.len();
+        let mut at_contact = nominal.right;
+        at_contact.gap_above_minimum = 0.0;
+        let points: Vec<_> = below
+            .into_iter()
+            .rev()
+            .chain(std::iter::once(at_contact))
+            .chain(above)
+            .collect();
+        let hertz = points
+            .iter()
+            .map(|c| {
+                elastic.and_then(|e| {
+                    coefficient(
+                        c.wheel_rolling_curvature,
+                        c.wheel_lateral_curvature,
+                        c.rail_lateral_curvature,
+                        e,
+                    )
+                    .ok()
+                })
+            })
+            .collect();
         Ok(Self {
             contact_y: y0,
             step,
-            gap,
+            gap: points.iter().map(|c| c.gap_above_minimum.max(0.0)).collect(),
             hertz,
-            contact: below,
+            contact,
         })
     }
 
@@ -131,7 +142,7 @@ mod tests {
     fn the_gap_is_zero_at_the_contact_and_grows_away_from_it_within_the_limit() {
         let (ws, track) = pair();
         let search = SearchOptions::default();
-        let c = Clearance::new(&ws, &track, 0.0, 0.25e-3, 0.3e-3, &search, &Elastic::default()).unwrap();
+        let c = Clearance::new(&ws, &track, 0.0, 0.25e-3, 0.3e-3, &search, Some(&Elastic::default())).unwrap();
         let nominal = solve(&ws, &track, 0.0, &search).unwrap();
         assert_eq!(c.y(c.contact), nominal.right.wheel_y);
         assert!(c.gap.iter().all(|&g| (0.0..=0.3e-3).contains(&g)), "{:?}", c.gap);
@@ -151,16 +162,7 @@ mod tests {
     #[test]
     fn the_lowest_point_keeps_the_contact_within_the_tolerance() {
         let (ws, track) = pair();
-        let c = Clearance::new(
-            &ws,
-            &track,
-            0.0,
-            0.25e-3,
-            0.3e-3,
-            &SearchOptions::default(),
-            &Elastic::default(),
-        )
-        .unwrap();
+        let c = Clearance::new(&ws, &track, 0.0, 0.25e-3, 0.3e-3, &SearchOptions::default(), None).unwrap();
         let mut opening = vec![0.0; c.len()];
         assert_eq!(c.lowest(&opening, 10e-6), (c.contact, 0.0));
         // Open the contact point by 8 µm: within a 10 µm tolerance it stays, otherwise it moves.

@@ -15,10 +15,9 @@
 //!   one section's depth.
 //!
 //! The section the first two modes use is fixed, or the one under the contact point, which then moves with
-//! the flat as the contact geometry of the profiles finds it ([`SectionRule::ContactPoint`]).
+//! the flat as the contact geometry of the profiles finds it ([`super::SectionRule::ContactPoint`]).
 
 use super::DynamicsError;
-use super::params::SectionRule;
 use crate::contact::lateral::Clearance;
 use crate::geometry::FlatGeometry;
 use crate::geometry::baselines::{Baseline, Quantity};
@@ -83,11 +82,10 @@ impl FlatInput {
 /// The flat wheel's tread across its width, from the contact geometry of the profiles: for a section that
 /// follows the contact point, a Hertz coefficient that follows it, and the strips.
 pub struct Across<'a> {
-    pub clearance: &'a Clearance,
-    pub section: SectionRule,
-    /// Accuracy of the contact search, m (what moves the contact point).
-    pub tolerance: f64,
-    /// The flat wheel's G follows the contact point (from the profiles' curvatures there).
+    /// The section follows the contact point ([`super::SectionRule::ContactPoint`]): the tread across its
+    /// width and the accuracy of the contact search, m (what moves the contact point).
+    pub following: Option<(&'a Clearance, f64)>,
+    /// The flat wheel's G follows the contact point (from the clearance's coefficients).
     pub follow_hertz: bool,
     /// The strips of the multi-strip mode: their clearance and stiffness per strip (N/m).
     pub strips: Option<(&'a Clearance, f64)>,
@@ -130,6 +128,18 @@ impl Strips {
             }
         }
         (self.stiffness * sum, self.stiffness * active)
+    }
+
+    /// Clearance of every strip at table sample `i`.
+    fn at_sample(&self, i: usize) -> impl Iterator<Item = f64> + '_ {
+        let row = &self.openings[i * self.open..(i + 1) * self.open];
+        self.gap.iter().enumerate().map(move |(j, &g)| {
+            g + j
+                .checked_sub(self.first_open)
+                .and_then(|k| row.get(k))
+                .copied()
+                .unwrap_or(0.0)
+        })
     }
 
     /// Clearance of every strip at table sample `i` + fraction `f` (None: outside the table, no opening).
@@ -229,15 +239,14 @@ impl Excitation {
         let n = ((2.0 * half) / STEP).ceil() as usize + 1;
         let start = -half;
         let s_at = |i: usize| start + i as f64 * STEP;
-        let following = across.filter(|a| a.section == SectionRule::ContactPoint);
+        let following = across.and_then(|a| a.following.map(|(c, tolerance)| (c, tolerance, a.follow_hertz)));
         let (mut sections, mut hertz) = (None, None);
         let (radial, nominal_section): (Vec<f64>, f64) = match following {
             None => (
                 (0..n).map(|i| opening(s_at(i), input.lateral_offset)).collect(),
                 input.lateral_offset,
             ),
-            Some(a) => {
-                let c = a.clearance;
+            Some((c, tolerance, follow_hertz)) => {
                 let mut open = vec![0.0; c.len()];
                 let (mut ys, mut gs, mut lifts) = (Vec::with_capacity(n), Vec::new(), Vec::with_capacity(n));
                 for i in 0..n {
@@ -246,10 +255,10 @@ impl Excitation {
                         let y = c.y(j);
                         *o = if y.abs() < half_width { opening(s, y) } else { 0.0 };
                     }
-                    let (j, lift) = c.lowest(&open, a.tolerance);
+                    let (j, lift) = c.lowest(&open, tolerance);
                     lifts.push(lift);
                     ys.push(c.y(j));
-                    if a.follow_hertz {
+                    if follow_hertz {
                         gs.push(c.hertz[j].ok_or_else(|| DynamicsError::Invalid {
                             parameter: "contact.hertz".into(),
                             value: m_to_mm(c.y(j)),
@@ -262,7 +271,7 @@ impl Excitation {
                     }
                 }
                 sections = Some(ys);
-                hertz = a.follow_hertz.then_some(gs);
+                hertz = follow_hertz.then_some(gs);
                 (lifts, c.y(c.contact))
             }
         };
@@ -302,12 +311,9 @@ impl Excitation {
         let values = match (input.mode, &strips) {
             (InputMode::Trajectory, _) => trajectory.clone(),
             // The strips' rigid lift: how far the lowest strip is from touching.
-            (InputMode::MultiStrip, Some(st)) => (0..n)
-                .map(|i| {
-                    st.clearances(Some((i.min(n - 2), if i == n - 1 { 1.0 } else { 0.0 })))
-                        .fold(f64::INFINITY, f64::min)
-                })
-                .collect(),
+            (InputMode::MultiStrip, Some(st)) => {
+                (0..n).map(|i| st.at_sample(i).fold(f64::INFINITY, f64::min)).collect()
+            }
             _ => radial,
         };
         let slopes = trajectory.windows(2).map(|w| (w[1] - w[0]) / STEP);

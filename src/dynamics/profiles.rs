@@ -7,9 +7,9 @@ use super::DynamicsError;
 use super::excitation::{FlatInput, FlatSource};
 use super::params::{ProfilePair, Side};
 use crate::contact::format::{ReadOptions, load};
-use crate::contact::hertz::Elastic;
+use crate::contact::hertz::{Elastic, coefficient};
 use crate::contact::lateral::Clearance;
-use crate::contact::{ProfileKind, SearchOptions, Track, TrackOptions, Wheelset, WheelsetOptions};
+use crate::contact::{ProfileKind, SearchOptions, Track, TrackOptions, Wheelset, WheelsetOptions, solve};
 
 /// Lateral resolution of the section that follows the contact point, m.
 pub const SECTION_STEP: f64 = 0.25e-3;
@@ -61,8 +61,9 @@ impl Pair {
         })
     }
 
-    /// The flat wheel's tread across its width at `step`, where its gap stays below `gap_limit`.
-    pub fn clearance(&self, step: f64, gap_limit: f64) -> Result<Clearance, DynamicsError> {
+    /// The flat wheel's tread across its width at `step`, where its gap stays below `gap_limit`, with
+    /// the Hertz coefficient (steel on steel) at each point when `with_hertz`.
+    pub fn clearance(&self, step: f64, gap_limit: f64, with_hertz: bool) -> Result<Clearance, DynamicsError> {
         Clearance::new(
             &self.wheelset,
             &self.track,
@@ -70,9 +71,24 @@ impl Pair {
             step,
             gap_limit,
             &SearchOptions::default(),
-            &Elastic::default(),
+            with_hertz.then_some(&Elastic::default()),
         )
         .map_err(|e| contact_error("contact.profiles", e))
+    }
+
+    /// The Hertz coefficient at the flat wheel's contact point without the flat, m/N^(2/3) (None where the
+    /// pair is not Hertzian there).
+    pub fn contact_hertz(&self) -> Result<Option<f64>, DynamicsError> {
+        let c = solve(&self.wheelset, &self.track, self.lateral, &SearchOptions::default())
+            .map_err(|e| contact_error("contact.profiles", e))?
+            .right;
+        Ok(coefficient(
+            c.wheel_rolling_curvature,
+            c.wheel_lateral_curvature,
+            c.rail_lateral_curvature,
+            &Elastic::default(),
+        )
+        .ok())
     }
 }
 

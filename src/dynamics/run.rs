@@ -5,8 +5,8 @@ use super::DynamicsError;
 use super::excitation::{Across, Excitation, FlatInput, InputMode};
 use super::integrator::Zhai;
 use super::model::{FlatOnWheel, Model, support_positions};
-use super::params::HertzCoefficient;
 use super::params::Simulation;
+use super::params::{HertzCoefficient, SectionRule};
 use super::profiles;
 use super::receptance::equivalent_track;
 use super::statics::equilibrium;
@@ -262,27 +262,35 @@ fn flat_contact(
         return Ok((Excitation::new(flat, radius, None)?, g));
     }
     let pair = profiles::Pair::new(&contact.profiles, radius, sim.run.flat_side)?;
-    let clearance = pair.clearance(profiles::SECTION_STEP, profiles::section_gap_limit(flat))?;
+    let follow_hertz = contact.hertz == HertzCoefficient::Profiles;
+    let following = match contact.section {
+        SectionRule::ContactPoint => {
+            Some(pair.clearance(profiles::SECTION_STEP, profiles::section_gap_limit(flat), follow_hertz)?)
+        }
+        SectionRule::Fixed => None,
+    };
     let g = match contact.hertz.value(radius) {
         Some(g) => g,
-        None => clearance.hertz[clearance.contact].ok_or_else(|| DynamicsError::Invalid {
+        None => match &following {
+            Some(c) => c.hertz[c.contact],
+            None => pair.contact_hertz()?,
+        }
+        .ok_or_else(|| DynamicsError::Invalid {
             parameter: "contact.hertz".into(),
             value: f64::NAN,
             allowed: "profiles whose contact point is Hertzian (both relative curvatures positive)".into(),
         })?,
     };
     let strips = if flat.mode == InputMode::MultiStrip {
-        let c = pair.clearance(contact.strips.width, contact.strips.gap_limit)?;
+        let c = pair.clearance(contact.strips.width, contact.strips.gap_limit, false)?;
         let stiffness = profiles::strip_stiffness(&c, g, static_load);
         Some((c, stiffness))
     } else {
         None
     };
     let across = Across {
-        clearance: &clearance,
-        section: contact.section,
-        tolerance: contact.profiles.tolerance,
-        follow_hertz: contact.hertz == HertzCoefficient::Profiles,
+        following: following.as_ref().map(|c| (c, contact.profiles.tolerance)),
+        follow_hertz,
         strips: strips.as_ref().map(|(c, k)| (c, *k)),
     };
     Ok((Excitation::new(flat, radius, Some(&across))?, g))
