@@ -10,6 +10,7 @@ pub mod app;
 pub mod cli;
 pub mod contact;
 pub mod dynamics;
+pub mod files;
 pub mod geometry;
 pub mod io;
 pub mod numerics;

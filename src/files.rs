@@ -1,0 +1,90 @@
+//! Reading input files with a size cap. A number of bytes a user or a file decides must never decide an
+//! allocation unchecked: a device (`/dev/zero`) reports size 0 and never ends, a hostile file can be huge.
+//! Every reader reads through [`Read::take`] one byte past its cap, so it stops there whatever the file is.
+
+use std::io::Read;
+use std::path::Path;
+
+/// Size caps of the inputs, bytes. Each is far above any real file of its kind.
+pub mod cap {
+    /// A preset (JSON): real ones are 5–10 kB.
+    pub const PRESET: u64 = 16 << 20;
+    /// A wheel or rail profile (text, `.prw`/`.prr`): real ones are below 1 MB.
+    pub const PROFILE: u64 = 64 << 20;
+    /// A depth map of a reconstructed surface (`x_mm,y_mm,depth_mm`).
+    pub const SURFACE: u64 = 512 << 20;
+    /// A roughness file (instrument export, text or workbook): real ones are 50 kB – 5 MB.
+    pub const ROUGHNESS: u64 = 256 << 20;
+    /// A study file.
+    pub const STUDY: u64 = 1 << 30;
+}
+
+/// A file that could not be read, or was larger than its cap.
+#[derive(Debug, thiserror::Error)]
+pub enum ReadError {
+    #[error("cannot read {path}: {source}")]
+    Io {
+        path: String,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("{path} is larger than {limit_mb} MB, the limit for this kind of file (is it the right file?)")]
+    TooLarge { path: String, limit_mb: u64 },
+    #[error("{path} is not UTF-8 text")]
+    NotText { path: String },
+}
+
+/// The bytes of the file at `path`, at most `limit` of them.
+pub fn read_capped(path: &Path, limit: u64) -> Result<Vec<u8>, ReadError> {
+    let name = || path.display().to_string();
+    let file = std::fs::File::open(path).map_err(|source| ReadError::Io { path: name(), source })?;
+    let mut bytes = Vec::new();
+    file.take(limit + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|source| ReadError::Io { path: name(), source })?;
+    if bytes.len() as u64 > limit {
+        return Err(ReadError::TooLarge {
+            path: name(),
+            limit_mb: limit >> 20,
+        });
+    }
+    Ok(bytes)
+}
+
+/// The text of the file at `path`, at most `limit` bytes of UTF-8.
+pub fn read_text_capped(path: &Path, limit: u64) -> Result<String, ReadError> {
+    String::from_utf8(read_capped(path, limit)?).map_err(|_| ReadError::NotText {
+        path: path.display().to_string(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_file_within_its_cap_is_read_whole_and_one_byte_more_is_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("f.txt");
+        std::fs::write(&path, b"0123456789").unwrap();
+        assert_eq!(read_capped(&path, 10).unwrap(), b"0123456789");
+        assert!(matches!(read_capped(&path, 9), Err(ReadError::TooLarge { .. })));
+        assert_eq!(read_text_capped(&path, 10).unwrap(), "0123456789");
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn an_endless_device_stops_at_the_cap() {
+        // /dev/zero reports size 0 and never ends: only the cap stops the read.
+        let err = read_capped(Path::new("/dev/zero"), 1 << 20).unwrap_err();
+        assert!(err.to_string().contains("/dev/zero is larger than 1 MB"), "{err}");
+    }
+
+    #[test]
+    fn bytes_that_are_not_utf8_are_refused_as_text() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("bin");
+        std::fs::write(&path, [0xff, 0xfe, 0x00]).unwrap();
+        assert!(matches!(read_text_capped(&path, 100), Err(ReadError::NotText { .. })));
+    }
+}
