@@ -67,14 +67,18 @@ struct Inputs<'a> {
     points: usize,
 }
 
-/// A band check's error in the words of the command line: `--to-hz 5 is outside …`.
+/// A band check's error in the words of the command line: `--to-hz 5 is outside …` (a preset's field,
+/// with its dotted path, stays as it is).
 fn as_option(e: dynamics::DynamicsError) -> anyhow::Error {
     match e {
         dynamics::DynamicsError::Invalid {
             parameter,
             value,
             allowed,
-        } => anyhow::anyhow!("--{} {value} is outside {allowed}", parameter.replace('_', "-")),
+        } if !parameter.contains('.') => {
+            let value = validate::show(value);
+            anyhow::anyhow!("--{} {value} is outside {allowed}", parameter.replace('_', "-"))
+        }
         other => other.into(),
     }
 }
@@ -89,7 +93,7 @@ pub fn run(args: &ReceptanceArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     };
     let track = preset.simulation().track;
     validate::band(args.from_hz, args.to_hz, args.points).map_err(as_option)?;
-    let r = dynamics::receptance(&track, args.from_hz, args.to_hz, args.points)?;
+    let r = dynamics::receptance(&track, args.from_hz, args.to_hz, args.points).map_err(as_option)?;
     let points: Vec<Point> = r
         .points
         .iter()

@@ -30,6 +30,8 @@ pub struct SimulateArgs {
 struct Report<'a> {
     #[serde(flatten)]
     figures: RunFigures,
+    /// What makes the run doubtful though it ran (also printed on stderr).
+    warnings: &'a [String],
     inputs: &'a RunInputs,
 }
 
@@ -41,8 +43,12 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     if let Some(path) = &args.out {
         write_run_csv(path, &inputs, &output.histories)?;
     }
+    for w in &output.summary.warnings {
+        eprintln!("warning: {w}");
+    }
     let report = Report {
         figures: RunFigures::new(&output.summary, sim.run.p2_cutoff_hz),
+        warnings: &output.summary.warnings,
         inputs: &inputs,
     };
     if args.json {

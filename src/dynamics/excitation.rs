@@ -236,6 +236,19 @@ impl Excitation {
         };
         let is_trajectory_model =
             matches!(&input.source, FlatSource::Baseline(b) if b.quantity() != Quantity::RadiusDeviation);
+        // A flat lies on the tread: longer than the wheel's circumference it is not a flat (and its table
+        // would be larger than any run needs).
+        let circumference = 2.0 * std::f64::consts::PI * radius;
+        if !(2.0 * half <= circumference) {
+            return Err(DynamicsError::Invalid {
+                parameter: "the flat's length (m)".into(),
+                value: 2.0 * half,
+                allowed: format!(
+                    "(0, {:.3}] m, the circumference of its wheel of radius {radius} m",
+                    circumference
+                ),
+            });
+        }
         let n = ((2.0 * half) / STEP).ceil() as usize + 1;
         let start = -half;
         let s_at = |i: usize| start + i as f64 * STEP;
@@ -300,11 +313,9 @@ impl Excitation {
                 })
             }
             (InputMode::MultiStrip, None) => {
-                return Err(DynamicsError::Invalid {
-                    parameter: "input".into(),
-                    value: f64::NAN,
-                    allowed: "multi-strip with the strips of the profiles (an internal call without them)".into(),
-                });
+                return Err(DynamicsError::Internal(
+                    "the multi-strip input was built without the strips of the profiles".into(),
+                ));
             }
             _ => None,
         };

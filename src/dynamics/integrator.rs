@@ -92,25 +92,32 @@ impl Zhai {
 }
 
 /// Spectral radius of the method's amplification matrix for an undamped oscillator at Ω = ω·Δt.
-/// State (X(n), V(n)·Δt, A(n−1)·Δt²); A(n) = −Ω²·X(n) in those units.
 pub fn spectral_radius(omega_dt: f64, psi: f64, phi: f64) -> f64 {
-    let w2 = omega_dt * omega_dt;
+    damped_spectral_radius(omega_dt, 0.0, psi, phi)
+}
+
+/// Spectral radius of the method's amplification matrix for ẍ = −ω²·x − d·ẋ at Ω = ω·Δt and D = d·Δt
+/// (d = c/m; 2ζω for a damped oscillator). State (X(n), V(n)·Δt, A(n−1)·Δt²); in those units
+/// A(n) = −Ω²·X(n) − D·V(n)·Δt.
+pub fn damped_spectral_radius(omega_dt: f64, damping_dt: f64, psi: f64, phi: f64) -> f64 {
+    let (w2, d) = (omega_dt * omega_dt, damping_dt);
     let m = nalgebra::Matrix3::new(
         1.0 - (0.5 + psi) * w2,
-        1.0,
+        1.0 - (0.5 + psi) * d,
         -psi,
         -(1.0 + phi) * w2,
-        1.0,
+        1.0 - (1.0 + phi) * d,
         -phi,
         -w2,
-        0.0,
+        -d,
         0.0,
     );
     m.complex_eigenvalues().iter().map(|z| z.norm()).fold(0.0, f64::max)
 }
 
 /// The largest Ω = ω·Δt at which the method is stable for an undamped oscillator (2 for ψ = φ = 1/2,
-/// as for the central difference method), found by bisection on the spectral radius.
+/// as for the central difference method), found by bisection on the spectral radius; 0 where the method
+/// is unstable for every step (φ = 0: the velocity update is then the forward Euler method's).
 pub fn stability_limit(psi: f64, phi: f64) -> f64 {
     let stable = |w: f64| spectral_radius(w, psi, phi) <= 1.0 + 1e-9;
     let (mut lo, mut hi) = (1e-3, 4.0);
@@ -125,6 +132,28 @@ pub fn stability_limit(psi: f64, phi: f64) -> f64 {
         if stable(mid) { lo = mid } else { hi = mid }
     }
     lo
+}
+
+/// The largest D = d·Δt at which the method is stable for a mass on a pure damper (ẍ = −d·ẋ): the
+/// velocity then follows V(n+1) = (1 − (1+φ)·D)·V(n) + φ·D·V(n−1), whose root at −1 gives
+/// D = 2/(1 + 2φ) (1 for φ = 1/2, half the forward Euler method's 2).
+pub fn damping_limit(phi: f64) -> f64 {
+    2.0 / (1.0 + 2.0 * phi)
+}
+
+/// The largest stable step for the highest natural frequency `omega_max` (rad/s) and the largest
+/// damping rate `damping_max` (1/s, an eigenvalue of M⁻¹C) of a system, by the chord of the damped
+/// oscillator's stability region: (ω·Δt/Ω_lim)² + d·Δt/D_lim ≤ 1. For ψ = φ = 1/2 that chord is the exact
+/// boundary (Δt²ω²/4 + d·Δt = 1: the amplification matrix's root at −1); for the other stable (ψ, φ) it
+/// lies inside the region. Solved for Δt: 2/(b + sqrt(b² + 4a)), a = (ω/Ω_lim)², b = d/D_lim.
+pub fn damped_step_limit(omega_max: f64, damping_max: f64, psi: f64, phi: f64) -> f64 {
+    let omega_lim = stability_limit(psi, phi);
+    if omega_lim <= 0.0 {
+        return 0.0;
+    }
+    let a = (omega_max / omega_lim).powi(2);
+    let b = damping_max / damping_limit(phi);
+    2.0 / (b + (b * b + 4.0 * a).sqrt())
 }
 
 #[cfg(test)]
@@ -143,6 +172,20 @@ mod tests {
         }
         fn accelerations(&mut self, _t: f64, x: &[f64], v: &[f64], a: &mut [f64]) {
             a[0] = -self.omega * self.omega * x[0] - 2.0 * self.zeta * self.omega * v[0];
+        }
+    }
+
+    /// m·ẍ + c·ẋ = 0 with d = c/m.
+    struct Damper {
+        d: f64,
+    }
+
+    impl System for Damper {
+        fn dofs(&self) -> usize {
+            1
+        }
+        fn accelerations(&mut self, _t: f64, _x: &[f64], v: &[f64], a: &mut [f64]) {
+            a[0] = -self.d * v[0];
         }
     }
 
@@ -170,6 +213,35 @@ mod tests {
         assert!(coarse < 2e-2, "error {coarse}");
         let order = (coarse / fine).log2();
         assert!((1.7..2.3).contains(&order), "observed order {order}");
+    }
+
+    #[test]
+    fn damping_shortens_the_stable_step_as_the_amplification_matrix_says() {
+        // ψ = φ = 1/2: the region is Ω²/4 + D ≤ 1 (the chord is the boundary). On it the spectral radius
+        // is 1; a little inside it is at most 1, a little outside above 1.
+        for omega_dt in [0.0, 0.5, 1.0, 1.5, 1.9] {
+            let d_edge = 1.0 - omega_dt * omega_dt / 4.0;
+            assert!(damped_spectral_radius(omega_dt, 0.99 * d_edge, 0.5, 0.5) <= 1.0 + 1e-9);
+            assert!(damped_spectral_radius(omega_dt, 1.01 * d_edge + 1e-3, 0.5, 0.5) > 1.0 + 1e-6);
+        }
+        // A pure damper: d·Δt < 1, checked by stepping a mass on a damper just inside and just outside.
+        let d = 1000.0;
+        let damped = |dt: f64| {
+            let mut system = Damper { d };
+            let mut z = Zhai::new(0.5, 0.5, dt, vec![0.0], vec![1.0]);
+            for _ in 0..4000 {
+                z.step(&mut system);
+            }
+            z.v[0].abs()
+        };
+        assert!(damped(0.98 / d) < 1.0, "decays inside the limit");
+        assert!(damped(1.02 / d) > 1e3, "grows outside it");
+        // The closed form for the paper's parameters: 2/(d + sqrt(d² + ω²)).
+        let (w, c) = (7.0e4, 9.0e4);
+        let dt = damped_step_limit(w, c, 0.5, 0.5);
+        assert!((dt - 2.0 / (c + (c * c + w * w).sqrt())).abs() < 1e-9 * dt, "{dt}");
+        assert!((damped_step_limit(w, 0.0, 0.5, 0.5) - 2.0 / w).abs() < 1e-12);
+        assert_eq!(damped_step_limit(w, c, 0.5, 0.0), 0.0, "φ = 0 is never stable");
     }
 
     #[test]

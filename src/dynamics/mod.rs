@@ -39,7 +39,7 @@ pub use run::{Control, Histories, RunOutput, RunSummary, simulate};
 
 #[derive(Debug, thiserror::Error)]
 pub enum DynamicsError {
-    #[error("{parameter} = {value} is outside {allowed}")]
+    #[error("{parameter} = {} is outside {allowed}", validate::show(*.value))]
     Invalid {
         parameter: String,
         value: f64,
@@ -49,8 +49,14 @@ pub enum DynamicsError {
         "time step {dt} s is above the stability limit {limit:.3e} s of this model ({stiffest}); use --dt {limit:.3e} or less"
     )]
     Unstable { dt: f64, limit: f64, stiffest: String },
-    #[error("the run diverged at t = {time} s ({what}); reduce the time step")]
+    #[error("the run diverged at t = {} s ({what}); reduce the time step", validate::round3(*.time))]
     Diverged { time: f64, what: String },
+    /// A run or a table larger than its cap; the message names the inputs, the size and the limit.
+    #[error("{0}")]
+    TooLarge(String),
+    /// A computation inside the model failed for inputs that passed validation.
+    #[error("{0}")]
+    Internal(String),
     #[error("cancelled")]
     Cancelled,
     #[error("{0}")]

@@ -10,6 +10,7 @@ use crate::contact::format::{ReadOptions, load};
 use crate::contact::hertz::{Elastic, coefficient};
 use crate::contact::lateral::Clearance;
 use crate::contact::{ProfileKind, SearchOptions, Track, TrackOptions, Wheelset, WheelsetOptions, solve};
+use crate::files;
 
 /// Lateral resolution of the section that follows the contact point, m.
 pub const SECTION_STEP: f64 = 0.25e-3;
@@ -22,13 +23,26 @@ pub struct Pair {
     lateral: f64,
 }
 
+/// A profile file's text, at most [`files::cap::PROFILE`] bytes (a device or a huge file stops there).
+fn read_profile(path: &std::path::Path) -> std::io::Result<String> {
+    use std::io::{Error, ErrorKind};
+    files::read_text_capped(path, files::cap::PROFILE).map_err(|e| match e {
+        files::ReadError::Io { source, .. } => source,
+        files::ReadError::TooLarge { limit_mb, .. } => Error::new(
+            ErrorKind::InvalidData,
+            format!("larger than {limit_mb} MB, the limit for a profile file (is it the right file?)"),
+        ),
+        files::ReadError::NotText { .. } => Error::new(ErrorKind::InvalidData, "not UTF-8 text"),
+    })
+}
+
 fn contact_error(what: &str, e: impl std::fmt::Display) -> DynamicsError {
     DynamicsError::Contact(format!("{what}: {e}"))
 }
 
 impl Pair {
     pub fn new(pair: &ProfilePair, radius: f64, flat_side: Side) -> Result<Self, DynamicsError> {
-        let read = |p: &std::path::Path| std::fs::read_to_string(p);
+        let read = read_profile;
         let wheel = load(&pair.wheel, &ReadOptions::new(ProfileKind::Wheel), read)
             .map_err(|e| contact_error("contact.profiles.wheel", e))?;
         let rail = load(&pair.rail, &ReadOptions::new(ProfileKind::Rail), read)

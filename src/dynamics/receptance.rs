@@ -53,6 +53,13 @@ fn column_stiffness(track: &TrackParams, omega: f64) -> Complex<f64> {
     below.map_or(pad, |b| series(pad, b))
 }
 
+/// The natural frequency of the highest bending mode of the modelled rail (free of its supports), Hz:
+/// the highest frequency whose receptance the modal rail describes.
+pub fn highest_mode_hz(track: &TrackParams) -> f64 {
+    let rail = RailModes::new(track);
+    rail.block_frequencies_sq(rail.modes() - 1).0.sqrt() / (2.0 * std::f64::consts::PI)
+}
+
 /// Receptance of the rail at `x` (m along the modelled rail) at each frequency (Hz).
 pub fn receptance_at(track: &TrackParams, x: f64, frequencies: &[f64]) -> Vec<Complex<f64>> {
     let rail = RailModes::new(track);
@@ -97,19 +104,18 @@ pub fn receptance_at(track: &TrackParams, x: f64, frequencies: &[f64]) -> Vec<Co
 /// The receptance at the support nearest the rail's middle and at the mid-span after it, on
 /// `points` frequencies spaced logarithmically from `from_hz` to `to_hz`.
 pub fn receptance(track: &TrackParams, from_hz: f64, to_hz: f64, points: usize) -> Result<Receptance, DynamicsError> {
-    let range_ok = from_hz > 0.0 && to_hz > from_hz && to_hz.is_finite();
-    if !range_ok {
+    super::validate::track(track)?;
+    super::validate::band(from_hz, to_hz, points)?;
+    let highest = highest_mode_hz(track);
+    if to_hz > highest {
         return Err(DynamicsError::Invalid {
-            parameter: "frequency range".into(),
-            value: from_hz,
-            allowed: format!("0 < from < to (got {from_hz} … {to_hz} Hz)"),
-        });
-    }
-    if !(2..=20_000).contains(&points) {
-        return Err(DynamicsError::Invalid {
-            parameter: "points".into(),
-            value: points as f64,
-            allowed: "2 … 20000".into(),
+            parameter: "to_hz".into(),
+            value: to_hz,
+            allowed: format!(
+                "({from_hz}, {highest:.0}] Hz: the highest rail mode of this track ({} modes on {} m) is at {highest:.0} \
+                 Hz, above it the receptance is the modal truncation's (more track.modes raise the limit)",
+                track.modes, track.length
+            ),
         });
     }
     let supports = support_positions(track);

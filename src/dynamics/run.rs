@@ -2,7 +2,7 @@
 //! equilibrium, integrate until the impact has decayed, and measure P1, contact loss and P2.
 
 use super::DynamicsError;
-use super::excitation::{Across, Excitation, FlatInput, InputMode};
+use super::excitation::{Across, Excitation, FlatInput, FlatSource, InputMode};
 use super::integrator::Zhai;
 use super::model::{FlatOnWheel, Model, support_positions};
 use super::params::Simulation;
@@ -74,6 +74,9 @@ pub struct RunSummary {
     pub dt_limit: f64,
     pub simulated: f64,
     pub wall: f64,
+    /// What the run's inputs make doubtful though it ran: a section that misses the flat, too few rail
+    /// modes. The CLI prints them; the explorer may show them.
+    pub warnings: Vec<String>,
 }
 
 /// Time histories, one sample every `run.record_every` steps. Wheel index = 2·wheelset + side index.
@@ -156,20 +159,21 @@ fn place(
 pub fn simulate(sim: &Simulation, flat: &FlatInput, speed: f64, control: &Control) -> Result<RunOutput, DynamicsError> {
     let started = std::time::Instant::now();
     validate::simulation(sim)?;
-    validate::positive("speed (m/s)", speed, "> 0 and finite")?;
+    validate::speed(speed)?;
     let vehicle = Vehicle::new(&sim.vehicle);
     let flat_wheel = 2 * sim.run.flat_wheelset + sim.run.flat_side.index();
-    if sim.run.flat_wheelset >= sim.vehicle.wheelsets() {
-        return Err(DynamicsError::Invalid {
-            parameter: "run.flat_wheelset".into(),
-            value: sim.run.flat_wheelset as f64,
-            allowed: format!("0 … {} for this vehicle", sim.vehicle.wheelsets() - 1),
-        });
-    }
     let static_load = sim.vehicle.static_wheel_load();
     let (excitation, hertz_g) = flat_contact(sim, flat, static_load)?;
     let half = excitation.as_ref().map_or(0.0, |e| e.half_length);
     let placement = place(sim, &vehicle, flat_wheel, half, speed)?;
+    let dt = sim.solver.dt;
+    let cut_short = sim.run.stop_after.map_or(0.0, |s| (sim.run.after_impact - s).max(0.0));
+    let steps = validate::steps(placement.t_end - cut_short, dt, speed)?;
+    let every = sim.run.record_every.max(1);
+    let mut warnings = section_warning(flat, excitation.as_ref())
+        .into_iter()
+        .collect::<Vec<_>>();
+    warnings.extend(modes_warning(&sim.track));
     let dip_angle = excitation.as_ref().map_or(0.0, |e| e.dip_angle);
     let has_flat = excitation.is_some();
     let flat_on_wheel = excitation.map(|excitation| FlatOnWheel {
@@ -179,6 +183,8 @@ pub fn simulate(sim: &Simulation, flat: &FlatInput, speed: f64, control: &Contro
     });
     let mut model = Model::new(vehicle, &sim.track, speed, placement.lead_x0, hertz_g, flat_on_wheel);
     model.wheel_radius = sim.vehicle.wheel_radius;
+    let samples = (steps - 1) / every + 1;
+    validate::history(samples, Histories::series(&model), steps, every)?;
     let estimate = stability::estimate(
         &model,
         sim.solver.stability_force_factor * static_load,
@@ -194,18 +200,18 @@ pub fn simulate(sim: &Simulation, flat: &FlatInput, speed: f64, control: &Contro
     }
     let column = sim.track.support_static_stiffness();
     let eq = equilibrium(&model, column)?;
-    let dt = sim.solver.dt;
-    let cut_short = sim.run.stop_after.map_or(0.0, |s| (sim.run.after_impact - s).max(0.0));
-    let steps = ((placement.t_end - cut_short) / dt).ceil() as usize;
-    let every = sim.run.record_every.max(1);
-    let mut h = Histories::with_capacity(&model, steps / every + 2);
+    let mut h = Histories::with_capacity(&model, samples);
+    // The flat wheel's force at every step, for P2, when the histories keep fewer.
+    let mut full_rate = Vec::with_capacity(if every > 1 { steps } else { 0 });
+    let mut peaks = Peaks::new();
     let mut z = Zhai::new(sim.solver.psi, sim.solver.phi, dt, eq.x, eq.v);
     let divergence_force = 1e3 * static_load;
     for step in 0..steps {
         z.step(&mut model);
         // The forces and outputs of the model belong to the state the step started from.
+        let t = z.t - dt;
         if step % every == 0 {
-            h.record(&model, &z, z.t - dt);
+            h.record(&model, &z, t);
         }
         let p = model.wheel_force[flat_wheel];
         if !p.is_finite() || p > divergence_force || z.x.iter().take(model.layout.vehicle).any(|v| !v.is_finite()) {
@@ -218,6 +224,10 @@ pub fn simulate(sim: &Simulation, flat: &FlatInput, speed: f64, control: &Contro
                 },
             });
         }
+        peaks.add(&model, p, t);
+        if every > 1 {
+            full_rate.push(p);
+        }
         if step % 256 == 0 {
             if control.is_cancelled() {
                 return Err(DynamicsError::Cancelled);
@@ -228,10 +238,16 @@ pub fn simulate(sim: &Simulation, flat: &FlatInput, speed: f64, control: &Contro
     control.set_progress(1.0);
     let simulated = steps as f64 * dt;
     let flat_static = eq.wheel_loads[flat_wheel];
+    let force = if every > 1 {
+        &full_rate
+    } else {
+        &h.wheel_force[flat_wheel]
+    };
     let summary = summarise(
         sim,
         &model,
-        &h,
+        &peaks,
+        force,
         flat_wheel,
         SummaryInputs {
             static_load: flat_static,
@@ -243,9 +259,81 @@ pub fn simulate(sim: &Simulation, flat: &FlatInput, speed: f64, control: &Contro
             steps,
             simulated,
             wall: started.elapsed().as_secs_f64(),
+            warnings,
         },
     );
     Ok(RunOutput { summary, histories: h })
+}
+
+/// The figures of the flat wheel taken at every step, whatever the histories keep.
+struct Peaks {
+    p1: f64,
+    p1_time: f64,
+    min_force: f64,
+    /// Steps without contact.
+    lost: usize,
+    /// Largest lateral move of the contact section from the nominal one, m.
+    shift: f64,
+}
+
+impl Peaks {
+    fn new() -> Self {
+        Self {
+            p1: f64::NEG_INFINITY,
+            p1_time: 0.0,
+            min_force: f64::INFINITY,
+            lost: 0,
+            shift: 0.0,
+        }
+    }
+
+    /// The flat wheel's force `p` at time `t` (the step's start).
+    fn add(&mut self, model: &Model, p: f64, t: f64) {
+        if p > self.p1 {
+            (self.p1, self.p1_time) = (p, t);
+        }
+        self.min_force = self.min_force.min(p);
+        if p <= 0.0 {
+            self.lost += 1;
+        }
+        if let Some(f) = &model.flat {
+            let y = f.excitation.section_at(f.s0 + model.speed * t);
+            self.shift = self.shift.max((y - f.excitation.nominal_section).abs());
+        }
+    }
+}
+
+/// A fixed section that misses the flat: the run is then a smooth wheel's, which the user did not ask for.
+fn section_warning(flat: &FlatInput, excitation: Option<&Excitation>) -> Option<String> {
+    let e = excitation?;
+    if e.depth() > 0.0 {
+        return None;
+    }
+    let y = crate::units::m_to_mm(flat.lateral_offset);
+    Some(match &flat.source {
+        FlatSource::Geometry(g) => format!(
+            "the section at y = {y} mm misses the flat (it spans y = ±{:.2} mm): the wheel runs as a smooth wheel",
+            crate::units::m_to_mm(g.half_width())
+        ),
+        _ => "the flat's input is zero on the section the contact rolls on: the wheel runs as a smooth wheel".into(),
+    })
+}
+
+/// Rail modes per metre below which a run's P1 is far from converged (the README's convergence study
+/// needs about 5 per metre).
+pub const MIN_MODES_PER_METRE: f64 = 2.0;
+
+fn modes_warning(track: &crate::dynamics::TrackParams) -> Option<String> {
+    let per_metre = track.modes as f64 / track.length;
+    (per_metre < MIN_MODES_PER_METRE).then(|| {
+        format!(
+            "track.modes = {} on a {} m rail is {per_metre:.2} modes per metre, far below the about 5 per metre \
+             the rail needs (below {MIN_MODES_PER_METRE}, P1 is not converged): use track.modes = {} or more",
+            track.modes,
+            track.length,
+            (5.0 * track.length).ceil()
+        )
+    })
 }
 
 /// The flat's input table and the Hertz coefficient of the wheels, from the profiles' contact geometry
@@ -275,10 +363,12 @@ fn flat_contact(
             Some(c) => c.hertz[c.contact],
             None => pair.contact_hertz()?,
         }
-        .ok_or_else(|| DynamicsError::Invalid {
-            parameter: "contact.hertz".into(),
-            value: f64::NAN,
-            allowed: "profiles whose contact point is Hertzian (both relative curvatures positive)".into(),
+        .ok_or_else(|| {
+            DynamicsError::Contact(
+                "contact.hertz = profiles needs profiles whose contact point is Hertzian (both relative curvatures \
+                 positive); give conical, worn or a value"
+                    .into(),
+            )
         })?,
     };
     let strips = if flat.mode == InputMode::MultiStrip {
@@ -306,47 +396,45 @@ struct SummaryInputs {
     steps: usize,
     simulated: f64,
     wall: f64,
+    warnings: Vec<String>,
 }
 
-fn summarise(sim: &Simulation, model: &Model, h: &Histories, wheel: usize, s: SummaryInputs) -> RunSummary {
-    let force = &h.wheel_force[wheel];
-    let sample_dt = sim.solver.dt * sim.run.record_every.max(1) as f64;
-    let (mut p1, mut p1_time, mut min_force) = (f64::MIN, 0.0, f64::MAX);
-    for (&f, &t) in force.iter().zip(&h.time) {
-        if f > p1 {
-            (p1, p1_time) = (f, t);
-        }
-        min_force = min_force.min(f);
-    }
-    let contact_loss = force.iter().filter(|&&f| f <= 0.0).count() as f64 * sample_dt;
-    let low = crate::numerics::lowpass_zero_phase(force, sample_dt, sim.run.p2_cutoff_hz);
-    let p2 = low.iter().copied().fold(f64::MIN, f64::max);
+/// The summary from the figures taken at every step and the flat wheel's force at every step (`force`).
+fn summarise(
+    sim: &Simulation,
+    model: &Model,
+    peaks: &Peaks,
+    force: &[f64],
+    wheel: usize,
+    s: SummaryInputs,
+) -> RunSummary {
+    let dt = sim.solver.dt;
+    let low = crate::numerics::lowpass_zero_phase(force, dt, sim.run.p2_cutoff_hz);
+    let p2 = low.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let p2_jenkins = s.has_flat.then(|| {
-        let x = model.wheel_x(wheel, p1_time);
+        let x = model.wheel_x(wheel, peaks.p1_time);
         let mu = sim.vehicle.wheelset_mass / 2.0;
         let (kt, mt, ct) = equivalent_track(&sim.track, x, s.flexibility, mu);
         jenkins_p2(s.static_load, s.dip_angle, s.speed, mu, kt, mt, ct)
     });
     RunSummary {
-        p1,
-        p1_time,
-        min_force,
-        contact_loss,
+        p1: peaks.p1,
+        p1_time: peaks.p1_time,
+        min_force: peaks.min_force,
+        contact_loss: peaks.lost as f64 * dt,
         static_load: s.static_load,
         p2,
         p2_jenkins,
         dip_angle: s.dip_angle,
-        contact_shift: model.flat.as_ref().map_or(0.0, |f| {
-            let y0 = f.excitation.nominal_section;
-            h.contact_section.iter().fold(0.0, |m, &y| f64::max(m, (y - y0).abs()))
-        }),
+        contact_shift: peaks.shift,
         hertz_g: model.hertz_g,
         dofs: model.layout.total,
         steps: s.steps,
-        dt: sim.solver.dt,
+        dt,
         dt_limit: s.dt_limit,
         simulated: s.simulated,
         wall: s.wall,
+        warnings: s.warnings,
     }
 }
 
@@ -364,6 +452,15 @@ pub fn jenkins_p2(p0: f64, dip_angle: f64, speed: f64, mu: f64, kt: f64, mt: f64
 }
 
 impl Histories {
+    /// Number of series a run of `model` records (each one value per sample).
+    pub fn series(model: &Model) -> usize {
+        let v = &model.vehicle;
+        let car = if v.car_body.is_some() { 2 } else { 0 };
+        // time, the wheels, the bodies' displacements and accelerations, then the rail, pad, x, input,
+        // angle and section.
+        1 + v.wheels.len() + 2 * (v.wheelset_bodies.len() + v.bogie_bodies.len()) + car + 6
+    }
+
     fn with_capacity(model: &Model, n: usize) -> Self {
         let v = &model.vehicle;
         let series = |count: usize| vec![Vec::with_capacity(n); count];

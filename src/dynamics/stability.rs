@@ -5,9 +5,19 @@
 //! Timoshenko blocks), the second bounded by Gershgorin's theorem on the Gram matrix of the elements
 //! (pads, support layers, contacts, suspension springs). Maxwell dampers are advanced exactly and do not
 //! limit the step.
+//!
+//! Dampers limit an explicit step as springs do: a damper c on a mass m alone is stable only while
+//! c·Δt/m < 2/(1 + 2φ) (1 for φ = 1/2, see [`damping_limit`]). The largest damping rate d_max ≥
+//! λ_max(M^−½CM^−½) is bounded by Gershgorin's theorem on the same Gram matrix with the dampers' c in place
+//! of the springs' k (pads, support layers, suspension dampers; the rail modes have none), and the step is
+//! bounded by the damped oscillator's stability region (ω_max·Δt/Ω_lim)² + d_max·Δt/D_lim ≤ 1
+//! ([`damped_step_limit`]). For ψ = φ = 1/2 that is the exact boundary Δt²·ω²/4 + d·Δt = 1 of a damped
+//! oscillator, so the bound is exact mode by mode for proportional damping; the track's dampers are not
+//! proportional, and pairing the largest ω with the largest d (Weyl: λ_max(Δt²K/4 + ΔtC) ≤ Δt²λ_max(K)/4 +
+//! Δt·λ_max(C)) covers that. The run's divergence check stays as the second line of defence.
 
 use super::hertz;
-use super::integrator::stability_limit;
+use super::integrator::{damped_step_limit, damping_limit, stability_limit};
 use super::model::Model;
 use super::vehicle::Element;
 
@@ -15,16 +25,19 @@ use super::vehicle::Element;
 pub struct StabilityEstimate {
     /// Upper bound of the highest natural frequency, rad/s.
     pub omega_max: f64,
+    /// Upper bound of the largest damping rate (eigenvalue of M^−½CM^−½), 1/s.
+    pub damping_max: f64,
     /// Largest stable time step, s.
     pub dt_limit: f64,
     /// The stiffest part of the model, for messages.
     pub stiffest: String,
 }
 
-/// One element: stiffness, an optional rail point (rail, mode values), and sparse mass-normalised
-/// coefficients on other DOFs.
+/// One element: stiffness, damping in parallel, an optional rail point (rail, mode values), and sparse
+/// mass-normalised coefficients on other DOFs.
 struct Piece {
     k: f64,
+    c: f64,
     rail: Option<(usize, usize)>,
     sparse: Vec<(usize, f64)>,
 }
@@ -63,15 +76,21 @@ pub fn estimate(model: &Model, force_bound: f64, psi: f64, phi: f64) -> Stabilit
             }
             pieces.push(Piece {
                 k: model.pad.stiffness,
+                c: model.pad.damping,
                 rail: Some((r, i)),
                 sparse,
             });
-            for (l, &(_, k, _)) in model.layers.iter().enumerate() {
+            for (l, &(_, k, c)) in model.layers.iter().enumerate() {
                 let mut sparse = vec![(base + l, sqrt_inv_m(base + l))];
                 if l + 1 < nl {
                     sparse.push((base + l + 1, -sqrt_inv_m(base + l + 1)));
                 }
-                pieces.push(Piece { k, rail: None, sparse });
+                pieces.push(Piece {
+                    k,
+                    c,
+                    rail: None,
+                    sparse,
+                });
             }
         }
     }
@@ -90,17 +109,19 @@ pub fn estimate(model: &Model, force_bound: f64, psi: f64, phi: f64) -> Stabilit
             .collect();
         pieces.push(Piece {
             k: kh,
+            c: 0.0,
             rail: Some((wheel.side.index(), supports + w)),
             sparse,
         });
     }
     for c in &model.vehicle.connections {
-        if let Element::Kelvin { stiffness, .. } = c.element {
+        if let Element::Kelvin { stiffness, damping } = c.element {
             let upper = c.upper.terms.iter().map(|&(i, v)| (i, v * sqrt_inv_m(i)));
             let lower = c.lower.terms.iter().map(|&(i, v)| (i, -v * sqrt_inv_m(i)));
             let sparse = upper.chain(lower).filter(|t| t.1 != 0.0).collect();
             pieces.push(Piece {
                 k: stiffness,
+                c: damping,
                 rail: None,
                 sparse,
             });
@@ -122,25 +143,30 @@ pub fn estimate(model: &Model, force_bound: f64, psi: f64, phi: f64) -> Stabilit
             by_dof.entry(i).or_default().push((e, c.abs()));
         }
     }
-    let mut rows = vec![0.0; pieces.len()];
+    // Gershgorin's bound of the Gram matrix with each piece's coefficient `of` (its k or its c).
     let on_rail: Vec<usize> = (0..pieces.len()).filter(|&e| pieces[e].rail.is_some()).collect();
-    for &e in &on_rail {
-        let (re, pe) = pieces[e].rail.unwrap();
-        for &f in &on_rail {
-            let (rf, pf) = pieces[f].rail.unwrap();
-            if re == rf {
-                rows[e] += (pieces[e].k * pieces[f].k).sqrt() * point_dots[pe * points.len() + pf];
+    let bound = |of: &dyn Fn(&Piece) -> f64| {
+        let mut rows = vec![0.0; pieces.len()];
+        for &e in &on_rail {
+            let (re, pe) = pieces[e].rail.unwrap();
+            for &f in &on_rail {
+                let (rf, pf) = pieces[f].rail.unwrap();
+                if re == rf {
+                    rows[e] += (of(&pieces[e]) * of(&pieces[f])).sqrt() * point_dots[pe * points.len() + pf];
+                }
             }
         }
-    }
-    for list in by_dof.values() {
-        for &(e, ce) in list {
-            for &(f, cf) in list {
-                rows[e] += (pieces[e].k * pieces[f].k).sqrt() * ce * cf;
+        for list in by_dof.values() {
+            for &(e, ce) in list {
+                for &(f, cf) in list {
+                    rows[e] += (of(&pieces[e]) * of(&pieces[f])).sqrt() * ce * cf;
+                }
             }
         }
-    }
-    let rest = rows.iter().copied().fold(0.0, f64::max);
+        rows.iter().copied().fold(0.0, f64::max)
+    };
+    let rest = bound(&|p: &Piece| p.k);
+    let damping_max = bound(&|p: &Piece| p.c);
     let omega_max = (rail_max + rest).sqrt();
     let stiffest = if rail_max >= rest {
         format!(
@@ -152,9 +178,22 @@ pub fn estimate(model: &Model, force_bound: f64, psi: f64, phi: f64) -> Stabilit
     } else {
         "the pads, support layers and contact springs".to_string()
     };
+    let undamped = stability_limit(psi, phi) / omega_max;
+    let dt_limit = damped_step_limit(omega_max, damping_max, psi, phi);
+    // Name the dampers where they shorten the step noticeably.
+    let stiffest = if dt_limit < 0.95 * undamped {
+        format!(
+            "{stiffest}; the dampers of the pads, support layers and suspension (c/m up to {damping_max:.3e} 1/s, \
+             stable while c·Δt/m < {:.2}) shorten it from {undamped:.3e} s",
+            damping_limit(phi)
+        )
+    } else {
+        stiffest
+    };
     StabilityEstimate {
         omega_max,
-        dt_limit: stability_limit(psi, phi) / omega_max,
+        damping_max,
+        dt_limit,
         stiffest,
     }
 }

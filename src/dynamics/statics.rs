@@ -35,10 +35,11 @@ impl RailStatics {
         for i in 0..n {
             k[(i, i)] += model.rail.static_stiffness(i);
         }
-        let cholesky = k.cholesky().ok_or_else(|| DynamicsError::Invalid {
-            parameter: "track".into(),
-            value: column_stiffness,
-            allowed: "a track whose static stiffness matrix is positive definite (positive stiffnesses)".into(),
+        let cholesky = k.cholesky().ok_or_else(|| {
+            DynamicsError::Internal(format!(
+                "the track's static stiffness matrix is not positive definite (support column {column_stiffness:.4e} \
+                 N/m; a rail section or support of extreme values?)"
+            ))
         })?;
         Ok(Self { cholesky })
     }
@@ -112,10 +113,11 @@ pub fn equilibrium(model: &Model, column_stiffness: f64) -> Result<Equilibrium, 
             }
             jac[(nv + w, nv + w)] -= 1.0 / stiffness;
         }
-        let step = jac.lu().solve(&(-&res)).ok_or_else(|| DynamicsError::Invalid {
-            parameter: "vehicle".into(),
-            value: f64::NAN,
-            allowed: "a vehicle held by its suspension (the static system is singular)".into(),
+        let step = jac.lu().solve(&(-&res)).ok_or_else(|| {
+            DynamicsError::Internal(
+                "the static equilibrium of the vehicle on the track could not be solved (its system is singular)"
+                    .into(),
+            )
         })?;
         xv += step.rows(0, nv);
         for w in 0..nw {
@@ -127,11 +129,9 @@ pub fn equilibrium(model: &Model, column_stiffness: f64) -> Result<Equilibrium, 
         }
     }
     if !converged {
-        return Err(DynamicsError::Invalid {
-            parameter: "vehicle".into(),
-            value: f64::NAN,
-            allowed: "a vehicle whose static equilibrium converges (all wheels loaded)".into(),
-        });
+        return Err(DynamicsError::Internal(
+            "the static equilibrium of the vehicle on the track did not converge in 60 Newton steps".into(),
+        ));
     }
     let mut x = vec![0.0; model.layout.total];
     let mut v = vec![0.0; model.layout.total];

@@ -17,6 +17,15 @@ pub const MAX_MODES: usize = 2000;
 pub const MIN_SPANS: f64 = 4.0;
 /// Highest running speed a run accepts, m/s (600 km/h: above any wheel–rail vehicle in service).
 pub const MAX_SPEED: f64 = crate::units::kmh_to_mps(600.0);
+/// Most rail supports per rail: 1.2 km of rail at 0.6 m (a run's cost and memory grow with the square).
+pub const MAX_SUPPORTS: usize = 2000;
+/// Most time steps of a run (400 s simulated at 2e-5 s; minutes of computing).
+pub const MAX_STEPS: usize = 20_000_000;
+/// Most values the time histories of a run store (samples × series): 256 MB.
+pub const MAX_HISTORY_VALUES: usize = 32 << 20;
+/// Range of the Hertz coefficient G, m/N^(2/3): a 70 kN wheel load compresses such contacts by 0.17 µm …
+/// 17 mm (steel wheels on steel rails: about 5e-8).
+pub const HERTZ_G: (f64, f64) = (1e-10, 1e-5);
 
 /// The whole run description.
 pub fn simulation(sim: &Simulation) -> Checked {
@@ -24,7 +33,92 @@ pub fn simulation(sim: &Simulation) -> Checked {
     track(&sim.track)?;
     contact(&sim.contact)?;
     solver(&sim.solver)?;
-    run(&sim.run, &sim.vehicle)
+    run(&sim.run, &sim.vehicle)?;
+    p2_cutoff(sim.run.p2_cutoff_hz, sim.solver.dt)
+}
+
+/// The P2 filter's cut-off must lie below the Nyquist frequency 1/(2·Δt) of the force it filters (the
+/// flat wheel's force at every step).
+pub fn p2_cutoff(cutoff_hz: f64, dt: f64) -> Checked {
+    let nyquist = 0.5 / dt;
+    if cutoff_hz < nyquist {
+        return Ok(());
+    }
+    let (f, dt) = (show(nyquist), show(dt));
+    Err(invalid(
+        "run",
+        "p2_cutoff_hz",
+        cutoff_hz,
+        format!(
+            "(0, {f}) Hz: below the Nyquist frequency {f} Hz of the force it filters (1/(2·solver.dt), solver.dt = \
+             {dt} s)"
+        ),
+    ))
+}
+
+/// Number of time steps for `duration` s at `dt` (s) and `speed` (m/s): at least one, at most [`MAX_STEPS`].
+pub fn steps(duration: f64, dt: f64, speed: f64) -> Result<usize, DynamicsError> {
+    let steps = (duration / dt).ceil();
+    if !(steps >= 1.0) {
+        return Err(DynamicsError::Invalid {
+            parameter: "run.approach + the flat + run.after_impact".into(),
+            value: duration,
+            allowed: "a run of at least one time step (the run would compute nothing)".into(),
+        });
+    }
+    if steps > MAX_STEPS as f64 {
+        return Err(DynamicsError::TooLarge(format!(
+            "the run needs {steps:.3e} time steps ({} s simulated at solver.dt = {} s, speed {} m/s = {} km/h), \
+             above the limit of {MAX_STEPS}: use a higher speed, a longer solver.dt or a shorter run \
+             (run.approach, run.after_impact)",
+            show(round3(duration)),
+            show(dt),
+            show(round3(speed)),
+            show(round3(crate::units::mps_to_kmh(speed))),
+        )));
+    }
+    Ok(steps as usize)
+}
+
+/// The stored time histories: `samples` × `series` values at most [`MAX_HISTORY_VALUES`].
+pub fn history(samples: usize, series: usize, steps: usize, every: usize) -> Checked {
+    let values = samples as f64 * series as f64;
+    if values <= MAX_HISTORY_VALUES as f64 {
+        return Ok(());
+    }
+    // The smallest record_every that fits.
+    let per_sample = MAX_HISTORY_VALUES / series.max(1);
+    let needed = steps.div_ceil(per_sample.max(1)).max(every + 1);
+    Err(DynamicsError::TooLarge(format!(
+        "the time histories would hold {samples} samples × {series} series = {values:.3e} values ({} MB), above the \
+         limit of {MAX_HISTORY_VALUES} values ({} MB): set run.record_every to {needed} or more (now {every}), or \
+         shorten the run",
+        (values * 8.0 / 1e6).round(),
+        (MAX_HISTORY_VALUES as f64 * 8.0 / 1e6).round()
+    )))
+}
+
+/// A number for a message: as typed for ordinary magnitudes (at most 12 significant digits, so that a
+/// computed 24999.999999999996 reads 25000), in exponent form for huge and tiny ones (1e308, 1e-9).
+pub fn show(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    if !(1e-6..1e15).contains(&x.abs()) {
+        return format!("{x:e}");
+    }
+    let scale = 10f64.powi(11 - x.abs().log10().floor() as i32);
+    let rounded = (x * scale).round() / scale;
+    format!("{}", if rounded.is_finite() { rounded } else { x })
+}
+
+/// `x` to three significant digits, for messages.
+pub fn round3(x: f64) -> f64 {
+    if x == 0.0 || !x.is_finite() {
+        return x;
+    }
+    let scale = 10f64.powi(2 - x.abs().log10().floor() as i32);
+    (x * scale).round() / scale
 }
 
 /// Every field, whatever the kind: the lighter kinds still take their loads from the masses.
@@ -72,12 +166,14 @@ pub fn vehicle(v: &VehicleParams) -> Checked {
     )
 }
 
+/// A rail section: every field within a range far around real rails (a 60 kg/m rail: E 2.1e11 Pa, A 77 cm²,
+/// I 3200 cm⁴, 7850 kg/m³), so that the modal masses and stiffnesses stay finite numbers.
 pub fn rail(prefix: &str, r: &RailSection) -> Checked {
-    check_positive(prefix, "youngs_modulus", r.youngs_modulus, "Pa")?;
-    check_positive(prefix, "shear_modulus", r.shear_modulus, "Pa")?;
-    check_positive(prefix, "area", r.area, "m²")?;
-    check_positive(prefix, "second_moment", r.second_moment, "m⁴")?;
-    check_positive(prefix, "density", r.density, "kg/m³")?;
+    physical(prefix, "youngs_modulus", r.youngs_modulus, (1e8, 1e13), "Pa", "")?;
+    physical(prefix, "shear_modulus", r.shear_modulus, (1e7, 1e13), "Pa", "")?;
+    physical(prefix, "area", r.area, (1e-6, 1.0), "m²", "")?;
+    physical(prefix, "second_moment", r.second_moment, (1e-12, 1.0), "m⁴", "")?;
+    physical(prefix, "density", r.density, (100.0, 1e5), "kg/m³", "")?;
     let k = r.shear_coefficient;
     if !(k.is_finite() && k > 0.0 && k <= 1.0) {
         return Err(invalid(prefix, "shear_coefficient", k, "(0, 1]".into()));
@@ -101,6 +197,18 @@ pub fn track(t: &TrackParams) -> Checked {
         let allowed = format!("[{shortest}, ∞) m ({MIN_SPANS} support spacings)");
         return Err(invalid(p, "length", t.length, allowed));
     }
+    let supports = t.length / t.support_spacing;
+    if supports > MAX_SUPPORTS as f64 {
+        let longest = MAX_SUPPORTS as f64 * t.support_spacing;
+        let allowed = format!(
+            "[{}, {}] m: {MIN_SPANS} … {MAX_SUPPORTS} rail supports at track.support_spacing = {} m ({} supports)",
+            show(shortest),
+            show(longest),
+            show(t.support_spacing),
+            show(round3(supports))
+        );
+        return Err(invalid(p, "length", t.length, allowed));
+    }
     count(p, "modes", t.modes, 1, MAX_MODES)
 }
 
@@ -112,7 +220,14 @@ fn spring_damper(prefix: &str, s: &SpringDamper) -> Checked {
 
 pub fn contact(c: &ContactParams) -> Checked {
     if let HertzCoefficient::Value { g } = c.hertz {
-        check_positive("contact.hertz", "g", g, "m/N^(2/3)")?;
+        physical(
+            "contact.hertz",
+            "g",
+            g,
+            HERTZ_G,
+            "m/N^(2/3)",
+            " (steel on steel: about 5e-8)",
+        )?;
     }
     let p = "contact.profiles";
     let pr = &c.profiles;
@@ -124,6 +239,27 @@ pub fn contact(c: &ContactParams) -> Checked {
     within(p, "tolerance", pr.tolerance, 0.0, 1e-3, "m")?;
     within("contact.strips", "width", c.strips.width, 1e-5, 5e-3, "m")?;
     within("contact.strips", "gap_limit", c.strips.gap_limit, 1e-5, 0.02, "m")
+}
+
+/// A positive quantity inside a physical range `[lo, hi]`, bounds written compactly (1e-10, not 0.0000000001).
+fn physical(prefix: &str, field: &str, value: f64, (lo, hi): (f64, f64), unit: &str, note: &str) -> Checked {
+    check_positive(prefix, field, value, unit)?;
+    if (lo..=hi).contains(&value) {
+        return Ok(());
+    }
+    let short = |x: f64| {
+        if (1e-3..1e6).contains(&x) {
+            format!("{x}")
+        } else {
+            format!("{x:e}")
+        }
+    };
+    Err(invalid(
+        prefix,
+        field,
+        value,
+        format!("[{}, {}] {unit}{note}", short(lo), short(hi)),
+    ))
 }
 
 fn within(prefix: &str, field: &str, value: f64, lo: f64, hi: f64, unit: &str) -> Checked {
@@ -138,6 +274,14 @@ pub fn solver(s: &SolverParams) -> Checked {
     check_positive(p, "dt", s.dt, "s")?;
     unit_interval(p, "psi", s.psi)?;
     unit_interval(p, "phi", s.phi)?;
+    if super::integrator::stability_limit(s.psi, s.phi) <= 0.0 {
+        let allowed = format!(
+            "values for which Zhai's method is stable with solver.psi = {}: it is unstable at every time step \
+             with these (the paper's ψ = φ = 0.5 are stable up to ω·Δt = 2)",
+            s.psi
+        );
+        return Err(invalid(p, "phi", s.phi, allowed));
+    }
     let f = s.stability_force_factor;
     if !(f.is_finite() && f >= 1.0) {
         let allowed = "[1, ∞) (multiples of the static wheel load)".to_string();
@@ -183,7 +327,7 @@ pub fn speed(v: f64) -> Checked {
 }
 
 /// Most points of a receptance curve.
-pub const MAX_BAND_POINTS: usize = 100_000;
+pub const MAX_BAND_POINTS: usize = 20_000;
 
 /// A frequency band: 0 < from_hz < to_hz, 2 … [`MAX_BAND_POINTS`] points.
 pub fn band(from_hz: f64, to_hz: f64, points: usize) -> Checked {

@@ -260,6 +260,7 @@ mod tests {
             dt_limit: 2e-3,
             simulated: 8e-3,
             wall: 0.01,
+            warnings: Vec::new(),
         };
         let histories = Histories {
             wheel_force: vec![vec![70e3; 8], flat],
