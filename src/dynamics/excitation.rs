@@ -239,7 +239,7 @@ impl Excitation {
         // A flat lies on the tread: longer than the wheel's circumference it is not a flat (and its table
         // would be larger than any run needs).
         let circumference = 2.0 * std::f64::consts::PI * radius;
-        if !(2.0 * half <= circumference) {
+        if 2.0 * half > circumference || half.is_nan() {
             return Err(DynamicsError::Invalid {
                 parameter: "the flat's length (m)".into(),
                 value: 2.0 * half,

@@ -22,7 +22,7 @@ pub const MAX_SUPPORTS: usize = 2000;
 /// Most time steps of a run (400 s simulated at 2e-5 s; minutes of computing).
 pub const MAX_STEPS: usize = 20_000_000;
 /// Most values the time histories of a run store (samples × series): 256 MB.
-pub const MAX_HISTORY_VALUES: usize = 32 << 20;
+pub const MAX_HISTORY_VALUES: usize = 32_000_000;
 /// Range of the Hertz coefficient G, m/N^(2/3): a 70 kN wheel load compresses such contacts by 0.17 µm …
 /// 17 mm (steel wheels on steel rails: about 5e-8).
 pub const HERTZ_G: (f64, f64) = (1e-10, 1e-5);
@@ -59,7 +59,7 @@ pub fn p2_cutoff(cutoff_hz: f64, dt: f64) -> Checked {
 /// Number of time steps for `duration` s at `dt` (s) and `speed` (m/s): at least one, at most [`MAX_STEPS`].
 pub fn steps(duration: f64, dt: f64, speed: f64) -> Result<usize, DynamicsError> {
     let steps = (duration / dt).ceil();
-    if !(steps >= 1.0) {
+    if steps.is_nan() || steps < 1.0 {
         return Err(DynamicsError::Invalid {
             parameter: "run.approach + the flat + run.after_impact".into(),
             value: duration,
