@@ -350,6 +350,44 @@ fn sizes_are_capped_before_allocating() {
         let m = fails(&[command, "--preset", &preset]);
         assert!(m.contains("track.length = 1e308"), "{command}: {m}");
     }
+    // A profile read from an endless device stops at its cap.
+    #[cfg(unix)]
+    {
+        let m = fails(&["simulate", "--follow-contact", "--wheel", "/dev/zero"]);
+        assert!(
+            m.contains("contact.profiles.wheel") && m.contains("larger than 64 MB"),
+            "{m}"
+        );
+    }
+    // A flat 8 km long is no flat on a 0.46 m wheel: refused before its input table is built.
+    let long = FlatInput {
+        source: FlatSource::Geometry(Arc::new(LongDip)),
+        mode: InputMode::RadiusDeviation,
+        lateral_offset: 0.0,
+    };
+    let m = refused_quickly(&Simulation::default(), &long, 120.0);
+    assert!(
+        m.contains("the flat's length (m) = 8000") && m.contains("circumference"),
+        "{m}"
+    );
+}
+
+/// A shallow dip ±4000 m long, as a surface file with x spanning ±4000 m describes.
+struct LongDip;
+
+impl wheelflat::geometry::FlatGeometry for LongDip {
+    fn deviation(&self, x: f64, _y: f64) -> f64 {
+        if x.abs() < 4000.0 { 1e-5 } else { 0.0 }
+    }
+    fn half_length(&self) -> f64 {
+        4000.0
+    }
+    fn half_width(&self) -> f64 {
+        0.02
+    }
+    fn wheel_radius(&self) -> f64 {
+        0.46
+    }
 }
 
 #[test]
