@@ -13,10 +13,39 @@ pub mod cap {
     pub const PROFILE: u64 = 64 << 20;
     /// A depth map of a reconstructed surface (`x_mm,y_mm,depth_mm`).
     pub const SURFACE: u64 = 512 << 20;
-    /// A roughness file (instrument export, text or workbook): real ones are 50 kB – 5 MB.
-    pub const ROUGHNESS: u64 = 256 << 20;
-    /// A study file.
+    /// A roughness file (instrument export, text or workbook): real ones are 50 kB – 5 MB, and one
+    /// revolution is ~40 kB.
+    pub const ROUGHNESS: u64 = 64 << 20;
+    /// A study file (also each input of `merge` and of `plot`).
     pub const STUDY: u64 = 1 << 30;
+    /// All entries of a workbook (.xlsx, a zip archive) together, uncompressed: a real roughness
+    /// workbook of 10⁵ rows is ~10 MB of XML; zip bombs declare or inflate to gigabytes.
+    pub const WORKBOOK_UNCOMPRESSED: u64 = 64 << 20;
+    /// Entries of a workbook's zip archive (a real one has ~10).
+    pub const WORKBOOK_ENTRIES: usize = 10_000;
+    /// Cells of a worksheet, declared (its `<dimension>`) or read: 10⁵ rows of a few columns fit.
+    pub const WORKBOOK_CELLS: u64 = 10_000_000;
+}
+
+/// Characters of a piece of input quoted in a message.
+pub const QUOTED_CHARS: usize = 80;
+
+/// A piece of a user's file as a message quotes it: control characters escaped (`\u{0}`, `\n`),
+/// cut to [`QUOTED_CHARS`] characters with `…`, so a binary file is not echoed to the terminal.
+pub fn quote(text: &str) -> String {
+    let mut out = String::new();
+    for (n, c) in text.chars().enumerate() {
+        if n == QUOTED_CHARS {
+            out.push('…');
+            break;
+        }
+        if c.is_control() || c == '\u{fffd}' {
+            out.extend(c.escape_debug());
+        } else {
+            out.push(c);
+        }
+    }
+    out
 }
 
 /// A file that could not be read, or was larger than its cap.
@@ -78,6 +107,17 @@ mod tests {
         // /dev/zero reports size 0 and never ends: only the cap stops the read.
         let err = read_capped(Path::new("/dev/zero"), 1 << 20).unwrap_err();
         assert!(err.to_string().contains("/dev/zero is larger than 1 MB"), "{err}");
+    }
+
+    #[test]
+    fn quoted_input_is_short_and_has_no_control_bytes() {
+        let garbage: String = (0..5000u32).map(|i| char::from_u32(i % 128).unwrap()).collect();
+        let q = quote(&garbage);
+        assert_eq!(q.chars().filter(|c| c.is_control()).count(), 0, "{q}");
+        // 80 characters, the escaped ones written as \u{…} or \t, and the ellipsis.
+        assert!(q.ends_with('…') && q.len() < 80 * 7, "{q}");
+        assert!(q.starts_with("\\0\\u{1}"), "{q}");
+        assert_eq!(quote("1.5e-3"), "1.5e-3");
     }
 
     #[test]

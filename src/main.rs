@@ -1,7 +1,7 @@
 use clap::Parser;
 use clap::error::ErrorKind;
 use std::process::ExitCode;
-use wheelflat::cli::{Cli, Command, run};
+use wheelflat::cli::{Cli, Command, error_text, run};
 
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
@@ -27,7 +27,7 @@ fn main() -> ExitCode {
     match run(&command, &mut out).and_then(|()| std::io::Write::flush(&mut out).map_err(Into::into)) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", error_text(&e));
             ExitCode::FAILURE
         }
     }

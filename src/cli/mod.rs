@@ -142,6 +142,29 @@ pub fn surface(flat: &FlatArgs, shape: &ShapeArgs) -> Result<FlatSurface, crate:
     })
 }
 
+/// The one line a failed command prints after `error: `. The library's errors quote their source in
+/// their own text (`preset x.json: depth d = …`) and also return it as their `source()`, so printing
+/// the chain as it is would say every cause twice: a cause is added only when the text so far does
+/// not already say it. Control characters of quoted input are escaped.
+pub fn error_text(error: &anyhow::Error) -> String {
+    let mut text = error.to_string();
+    for cause in error.chain().skip(1) {
+        let cause = cause.to_string();
+        if !text.contains(&cause) {
+            text.push_str(": ");
+            text.push_str(&cause);
+        }
+    }
+    let text = text.trim_end();
+    text.chars()
+        .flat_map(|c| match c {
+            '\n' | '\t' => vec![c],
+            c if c.is_control() => c.escape_debug().collect(),
+            c => vec![c],
+        })
+        .collect()
+}
+
 /// Runs one subcommand, writing its output to `out`.
 pub fn run(command: &Command, out: &mut dyn Write) -> anyhow::Result<()> {
     match command {

@@ -2,7 +2,7 @@
 //! curves for a 1-D study, a heatmap for a 2-D one, or its cuts as curves.
 
 use crate::io::figure::FigureFormat;
-use crate::io::study_figure::{Layout, VALUE_COLUMNS, study_figure};
+use crate::io::study_figure::{Layout, study_figure};
 use crate::io::study_file::StudyTable;
 use clap::Args;
 use std::io::Write;
@@ -41,13 +41,16 @@ pub fn run(args: &PlotArgs, out: &mut dyn Write) -> anyhow::Result<()> {
                 .position(|a| a.variable.name() == name || a.variable.column() == name);
             let along = along.ok_or_else(|| {
                 let names: Vec<&str> = axes.iter().map(|a| a.variable.name()).collect();
-                anyhow::anyhow!("--curves-along {name}: the study varies {}", names.join(" and "))
+                anyhow::anyhow!(
+                    "--curves-along {}: the study varies {}",
+                    crate::files::quote(name),
+                    names.join(" and ")
+                )
             })?;
             Layout::Curves { along }
         }
     };
-    let figure = study_figure(&table, &args.value, layout)
-        .map_err(|e| anyhow::anyhow!("--value: {e} (columns: {})", VALUE_COLUMNS.join(", ")))?;
+    let figure = study_figure(&table, &args.value, layout).map_err(|e| anyhow::anyhow!("--value: {e}"))?;
     figure.export(&args.out)?;
     writeln!(
         out,

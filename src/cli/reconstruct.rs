@@ -161,6 +161,11 @@ pub fn run(args: &ReconstructArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         eprintln!("warning: {w}");
     }
     let printed = warnings.len();
+    anyhow::ensure!(
+        !sections.is_empty(),
+        "no section to reconstruct: none of the {} roughness files could be read (see the warnings above)",
+        args.files.len()
+    );
     if !args.lateral_mm.is_empty() {
         anyhow::ensure!(
             args.lateral_mm.len() == sections.len(),

@@ -4,8 +4,9 @@
 use super::run_options::{Resolved, RunArgs, resolve, simulation_of};
 use crate::dynamics::Control;
 use crate::io::preset::Preset;
-use crate::io::study_file::{Row, StudyDefinition, StudyTable, StudyWriter};
+use crate::io::study_file::{Row, StudyDefinition, StudyTable, StudyWriter, row_mismatch};
 use crate::studies::builtin::{self, Onset};
+use crate::studies::grid::LARGE_GRID_POINTS;
 use crate::studies::{Axis, FlatChoice, Grid, Progress, RunEnd, Shard, Study, StudyBase, Variable, run_points};
 use crate::units::kmh_to_mps;
 use clap::Args;
@@ -45,6 +46,9 @@ pub struct StudyArgs {
     /// Machine-readable summary.
     #[arg(long)]
     pub json: bool,
+    /// Run a grid of more than 100,000 points (days of computing on a desktop).
+    #[arg(long)]
+    pub large: bool,
 }
 
 #[derive(Debug, Serialize)]
@@ -75,6 +79,11 @@ pub fn run(args: &StudyArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     };
     let axes = specs.iter().map(|s| Axis::parse(s)).collect::<Result<Vec<_>, _>>()?;
     let grid = Grid::new(axes)?;
+    anyhow::ensure!(
+        grid.len() <= LARGE_GRID_POINTS || args.large,
+        "the grid has {} points, more than {LARGE_GRID_POINTS}: that is days of computing; give --large to run it anyway",
+        grid.len()
+    );
     let Resolved { inputs, flat, choice } = resolve(&args.run)?;
     if matches!(choice, FlatChoice::Surface(_))
         && let Some(axis) = grid.axes.iter().find(|a| {
@@ -111,13 +120,22 @@ pub fn run(args: &StudyArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         },
         grid: grid.clone(),
     };
+    study.check_values()?;
     let p2_cutoff = study.base.sim.run.p2_cutoff_hz;
     let definition = StudyDefinition {
         grid,
         base: inputs,
         impact_sweep,
     };
-    let (mut writer, rows) = StudyWriter::open(&args.out, &definition)?;
+    // Rows of an earlier run are kept only when they are the points they claim to be: a row edited
+    // by hand or copied from another study is computed again.
+    let (mut writer, rows, warnings) = StudyWriter::open_checked(&args.out, &definition, |row| {
+        let (key, inputs) = study.inputs(row.index);
+        row_mismatch(row, &Row::of_inputs(row.index, &key, &inputs), impact_sweep.is_some())
+    })?;
+    for w in &warnings {
+        eprintln!("warning: {w}");
+    }
     let shard = args.shard.unwrap_or(Shard::WHOLE);
     let have: std::collections::BTreeSet<usize> = rows.iter().map(|r| r.index).collect();
     let in_shard: Vec<usize> = (0..study.grid.len()).filter(|&i| shard.contains(i)).collect();
@@ -157,6 +175,14 @@ pub fn run(args: &StudyArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         writeln!(out)?;
     } else {
         text(&summary, out)?;
+    }
+    if summary.failed > 0 {
+        anyhow::bail!(
+            "{} of {} points failed; the column error of {} says why",
+            summary.failed,
+            table.rows.len(),
+            args.out.display()
+        );
     }
     Ok(())
 }

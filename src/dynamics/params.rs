@@ -458,7 +458,7 @@ impl Default for SolverParams {
 
 /// Where the flat's impact lands relative to the rail supports.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "kebab-case", tag = "at")]
+#[serde(rename_all = "kebab-case", tag = "at", from = "ImpactPositionFields")]
 pub enum ImpactPosition {
     /// Above a support.
     Support,
@@ -467,6 +467,26 @@ pub enum ImpactPosition {
     Midspan,
     /// A fraction of the span after a support (0 support, 0.5 mid-span).
     Fraction { fraction: f64 },
+}
+
+/// How [`ImpactPosition`] is read: serde lets the unit variants of a tagged enum take any other field
+/// (`{"at": "midspan", "fraction": 0.3}`), so they are read as empty struct variants, which refuse them.
+#[derive(Deserialize)]
+#[serde(rename_all = "kebab-case", tag = "at", deny_unknown_fields)]
+enum ImpactPositionFields {
+    Support {},
+    Midspan {},
+    Fraction { fraction: f64 },
+}
+
+impl From<ImpactPositionFields> for ImpactPosition {
+    fn from(fields: ImpactPositionFields) -> Self {
+        match fields {
+            ImpactPositionFields::Support {} => ImpactPosition::Support,
+            ImpactPositionFields::Midspan {} => ImpactPosition::Midspan,
+            ImpactPositionFields::Fraction { fraction } => ImpactPosition::Fraction { fraction },
+        }
+    }
 }
 
 impl ImpactPosition {

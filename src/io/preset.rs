@@ -18,7 +18,7 @@ pub const PRESET_VERSION: u32 = 2;
 /// The first version with the dynamics objects.
 const DYNAMICS_VERSION: u32 = 2;
 /// Presets larger than this are not presets.
-const MAX_PRESET_BYTES: u64 = 1 << 20;
+const MAX_PRESET_BYTES: u64 = crate::files::cap::PRESET;
 /// The shipped preset that `simulate` and `receptance` use without `--preset`.
 pub const DEFAULT_DYNAMICS_PRESET: &str = "presets/crh3c-slab.json";
 
@@ -53,8 +53,8 @@ pub struct Preset {
 pub enum PresetError {
     #[error("cannot read preset {}: {source}", .path.display())]
     Read { path: PathBuf, source: std::io::Error },
-    #[error("preset {} is {size} bytes, more than a preset can be", .path.display())]
-    TooLarge { path: PathBuf, size: u64 },
+    #[error("preset {} is larger than {limit} bytes, more than a preset can be (is it the right file?)", .path.display())]
+    TooLarge { path: PathBuf, limit: u64 },
     #[error("preset {}, line {line}, column {column}: {message}", .path.display())]
     Syntax {
         path: PathBuf,
@@ -154,6 +154,8 @@ impl Preset {
     /// Parses and validates preset text; `origin` names it in errors.
     pub fn parse(text: &str, origin: &Path) -> Result<Self, PresetError> {
         let path = origin.to_path_buf();
+        // Editors on Windows may start UTF-8 text with a byte-order mark; JSON has no use for it.
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         // Read format and version first, so a newer file is reported as newer, not as a syntax error.
         let value: serde_json::Value = serde_json::from_str(text).map_err(|e| syntax(&path, &e))?;
         let found = value.get("format").and_then(|f| f.as_str()).unwrap_or("").to_string();
@@ -189,18 +191,24 @@ impl Preset {
 
     /// Loads and validates the preset at `path`.
     pub fn load(path: &Path) -> Result<Self, PresetError> {
-        let read = |source| PresetError::Read {
-            path: path.to_path_buf(),
-            source,
-        };
-        let size = std::fs::metadata(path).map_err(read)?.len();
-        if size > MAX_PRESET_BYTES {
-            return Err(PresetError::TooLarge {
+        use crate::files::{ReadError, read_capped};
+        // Read through the cap: a device such as /dev/zero reports size 0 and never ends.
+        let bytes = read_capped(path, MAX_PRESET_BYTES).map_err(|e| match e {
+            ReadError::TooLarge { .. } => PresetError::TooLarge {
                 path: path.to_path_buf(),
-                size,
-            });
-        }
-        let bytes = std::fs::read(path).map_err(read)?;
+                limit: MAX_PRESET_BYTES,
+            },
+            ReadError::Io { source, .. } => PresetError::Read {
+                path: path.to_path_buf(),
+                source,
+            },
+            ReadError::NotText { .. } => PresetError::Syntax {
+                path: path.to_path_buf(),
+                line: 1,
+                column: 1,
+                message: "not UTF-8 text".into(),
+            },
+        })?;
         let text = String::from_utf8(bytes).map_err(|e| PresetError::Syntax {
             path: path.to_path_buf(),
             line: 1,
@@ -293,7 +301,7 @@ const BUILTIN: [(&str, &str); 9] = [
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::dynamics::params::VehicleKind;
+    use crate::dynamics::params::{ImpactPosition, VehicleKind};
 
     #[test]
     fn builtin_presets_are_valid_and_named() {
@@ -350,6 +358,55 @@ mod tests {
         let big = dir.path().join("big.json");
         std::fs::write(&big, vec![b' '; (MAX_PRESET_BYTES + 1) as usize]).unwrap();
         assert!(matches!(Preset::load(&big), Err(PresetError::TooLarge { .. })));
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn an_endless_device_is_no_preset() {
+        // /dev/zero reports size 0: a check of the size alone would read until memory runs out.
+        let err = Preset::load(Path::new("/dev/zero")).unwrap_err();
+        assert!(matches!(err, PresetError::TooLarge { .. }), "{err}");
+        assert!(err.to_string().contains("/dev/zero is larger than"), "{err}");
+    }
+
+    #[test]
+    fn an_unknown_field_in_impact_at_is_refused() {
+        let preset = default_dynamics();
+        let mut json = serde_json::to_value(preset.clone().with_simulation(&preset.simulation())).unwrap();
+        let p = Path::new("p.json");
+        let with = |json: &mut serde_json::Value, at: serde_json::Value| {
+            json["run"]["impact_at"] = at;
+            Preset::parse(&json.to_string(), p)
+        };
+        let err = with(&mut json, serde_json::json!({"at": "midspan", "fraction": 0.3})).unwrap_err();
+        assert!(err.to_string().contains("unknown field `fraction`"), "{err}");
+        let err = with(
+            &mut json,
+            serde_json::json!({"at": "fraction", "fraction": 0.3, "side": 1}),
+        )
+        .unwrap_err();
+        assert!(err.to_string().contains("unknown field `side`"), "{err}");
+        // The forms a preset may take still read as they did.
+        let support = with(&mut json, serde_json::json!({"at": "support"})).unwrap();
+        assert_eq!(support.run.unwrap().impact_at, ImpactPosition::Support);
+        let fraction = with(&mut json, serde_json::json!({"at": "fraction", "fraction": 0.3})).unwrap();
+        assert_eq!(
+            fraction.run.unwrap().impact_at,
+            ImpactPosition::Fraction { fraction: 0.3 }
+        );
+        assert!(with(&mut json, serde_json::json!({"at": "fraction"})).is_err());
+    }
+
+    #[test]
+    fn a_byte_order_mark_is_accepted() {
+        let dir = tempfile::tempdir().unwrap();
+        let plain = dir.path().join("plain.json");
+        let marked = dir.path().join("bom.json");
+        Preset::new("p", "", &FlatParams::default()).save(&plain).unwrap();
+        let mut bytes = b"\xEF\xBB\xBF".to_vec();
+        bytes.extend(std::fs::read(&plain).unwrap());
+        std::fs::write(&marked, bytes).unwrap();
+        assert_eq!(Preset::load(&marked).unwrap(), Preset::load(&plain).unwrap());
     }
 
     /// What the library builds for each shipped dynamics preset.

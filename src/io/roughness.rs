@@ -1,12 +1,10 @@
 //! Reading sets of roughness files into sections for the reconstruction. One bad file is reported and
 //! skipped; the others still load.
 
+use crate::files::{cap, read_capped};
 use crate::reconstruction::format::{ColumnOptions, parse_auto};
 use crate::reconstruction::pipeline::SectionInput;
 use std::path::Path;
-
-/// Files larger than this are not roughness records.
-const MAX_FILE_BYTES: u64 = 64 << 20;
 
 /// The sections in `paths` (a three-column file may hold several) and a warning per problem, each
 /// naming its file (and line, where the parser knows it).
@@ -26,23 +24,11 @@ pub fn load_section_files(
     for (file, path) in paths.iter().enumerate() {
         let path = path.as_ref();
         let name = path.display().to_string();
-        let bytes = match std::fs::metadata(path) {
-            Ok(m) if m.len() > MAX_FILE_BYTES => {
-                warnings.push(format!(
-                    "{name}: {} bytes is more than a roughness file can be; skipped",
-                    m.len()
-                ));
-                continue;
-            }
-            Ok(_) => match std::fs::read(path) {
-                Ok(b) => b,
-                Err(e) => {
-                    warnings.push(format!("{name}: cannot read: {e}"));
-                    continue;
-                }
-            },
+        // Through the cap: a device such as /dev/zero reports size 0 and never ends.
+        let bytes = match read_capped(path, cap::ROUGHNESS) {
+            Ok(b) => b,
             Err(e) => {
-                warnings.push(format!("{name}: cannot read: {e}"));
+                warnings.push(format!("{e}; skipped"));
                 continue;
             }
         };

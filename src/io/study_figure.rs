@@ -45,7 +45,8 @@ pub fn study_figure_indexed(
 ) -> Result<(Figure, Vec<Vec<usize>>), String> {
     if !VALUE_COLUMNS.contains(&value) {
         return Err(format!(
-            "cannot plot '{value}': use one of {}",
+            "cannot plot '{}': use one of {}",
+            crate::files::quote(value),
             VALUE_COLUMNS.join(", ")
         ));
     }

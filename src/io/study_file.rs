@@ -10,7 +10,7 @@ use super::atomic::{WriteError, write_atomic};
 use super::figure::csv_field;
 use super::run_record::{RunFigures, RunInputs};
 use crate::dynamics::params::ImpactPosition;
-use crate::studies::{Grid, PointResult};
+use crate::studies::{Grid, PointInputs, PointResult};
 use crate::units::{m_to_mm, n_to_kn};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -87,6 +87,8 @@ pub enum StudyFileError {
     #[error("nothing to merge")]
     NothingToMerge,
     #[error(transparent)]
+    Capped(#[from] crate::files::ReadError),
+    #[error(transparent)]
     Write(#[from] WriteError),
 }
 
@@ -100,28 +102,7 @@ pub struct Row {
 impl Row {
     /// The row of a finished point.
     pub fn of(result: &PointResult, p2_cutoff_hz: f64) -> Self {
-        let i = &result.inputs;
-        let p = &i.params;
-        let impact = match i.impact_at {
-            ImpactPosition::Support => "support".to_string(),
-            ImpactPosition::Midspan => "midspan".to_string(),
-            ImpactPosition::Fraction { fraction } => fraction.to_string(),
-        };
-        let mut cells = vec![
-            result.index.to_string(),
-            result.key.clone(),
-            i.speed_kmh.to_string(),
-            m_to_mm(p.depth).to_string(),
-            p.alpha.to_string(),
-            p.beta.to_string(),
-            p.gamma.to_string(),
-            i.gamma_requested.map_or(String::new(), |g| g.to_string()),
-            i.model.clone(),
-            impact,
-            i.input.name().to_string(),
-            // Cells are split at commas (only the last, the error, may be quoted).
-            i.preset.replace(',', ";"),
-        ];
+        let mut cells = input_cells(result.index, &result.key, &result.inputs);
         match &result.outcome {
             Ok(summary) => {
                 let f = RunFigures::new(summary, p2_cutoff_hz);
@@ -162,6 +143,16 @@ impl Row {
         }
     }
 
+    /// A row of the point's inputs alone (its figures empty): what a row of that point must start with.
+    pub fn of_inputs(index: usize, key: &str, inputs: &PointInputs) -> Self {
+        let mut cells = input_cells(index, key, inputs);
+        cells.resize(COLUMNS.len(), String::new());
+        Row {
+            index,
+            line: cells.join(","),
+        }
+    }
+
     /// The row's cells by column name (the error unquoted).
     pub fn cells(&self) -> BTreeMap<&'static str, String> {
         let mut parts: Vec<String> = self.line.splitn(COLUMNS.len(), ',').map(str::to_string).collect();
@@ -172,6 +163,53 @@ impl Row {
         }
         COLUMNS.into_iter().zip(parts).collect()
     }
+}
+
+/// The cells of a point's index, key and inputs, the first columns of its row.
+fn input_cells(index: usize, key: &str, i: &PointInputs) -> Vec<String> {
+    let p = &i.params;
+    let impact = match i.impact_at {
+        ImpactPosition::Support => "support".to_string(),
+        ImpactPosition::Midspan => "midspan".to_string(),
+        ImpactPosition::Fraction { fraction } => fraction.to_string(),
+    };
+    vec![
+        index.to_string(),
+        key.to_string(),
+        i.speed_kmh.to_string(),
+        m_to_mm(p.depth).to_string(),
+        p.alpha.to_string(),
+        p.beta.to_string(),
+        p.gamma.to_string(),
+        i.gamma_requested.map_or(String::new(), |g| g.to_string()),
+        i.model.clone(),
+        impact,
+        i.input.name().to_string(),
+        // Cells are split at commas (only the last, the error, may be quoted).
+        i.preset.replace(',', ";"),
+    ]
+}
+
+/// Columns of a row that its point's index and grid decide.
+const INPUT_COLUMNS: usize = 12;
+
+/// Why `row` is not the row of the point `expected` (from [`Row::of_inputs`]) describes, if it is
+/// not: the first of its key and input columns that differs. With an impact sweep the impact
+/// position is a result, not an input, and is not compared.
+pub fn row_mismatch(row: &Row, expected: &Row, impact_sweep: bool) -> Option<String> {
+    let (found, wanted) = (row.cells(), expected.cells());
+    COLUMNS[..INPUT_COLUMNS]
+        .iter()
+        .filter(|c| !(impact_sweep && **c == "impact_at"))
+        .find(|c| found.get(*c) != wanted.get(*c))
+        .map(|c| {
+            let cell = |m: &BTreeMap<&str, String>| crate::files::quote(m.get(c).map_or("", String::as_str));
+            format!(
+                "{c} is '{}' in the file, '{}' for this point",
+                cell(&found),
+                cell(&wanted)
+            )
+        })
 }
 
 /// The text of a study file's head: the definition line and the column names.
@@ -190,10 +228,7 @@ pub struct StudyTable {
 impl StudyTable {
     /// Reads a study file. A last line without its newline (a write cut short) is left out.
     pub fn read(path: &Path) -> Result<Self, StudyFileError> {
-        let text = std::fs::read_to_string(path).map_err(|source| StudyFileError::Read {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text = crate::files::read_text_capped(path, crate::files::cap::STUDY)?;
         let format = |line: usize, message: String| StudyFileError::Format {
             path: path.to_path_buf(),
             line,
@@ -216,6 +251,11 @@ impl StudyTable {
         })?;
         let definition: StudyDefinition =
             serde_json::from_str(json).map_err(|e| format(1, format!("the study definition: {e}")))?;
+        // A header is input like any other: an empty or oversized grid must not reach an index.
+        definition
+            .grid
+            .check()
+            .map_err(|e| format(1, format!("the study definition: {e}")))?;
         if lines.get(1).copied() != Some(COLUMNS.join(",").as_str()) {
             return Err(format(2, format!("expected the columns {}", COLUMNS.join(","))));
         }
@@ -277,8 +317,21 @@ impl StudyWriter {
     /// Opens `path` for `definition`: a new file gets the head; an existing one must hold the same
     /// study, and its rows are returned (a cut-short last row is dropped from the file).
     pub fn open(path: &Path, definition: &StudyDefinition) -> Result<(Self, Vec<Row>), StudyFileError> {
+        Self::open_checked(path, definition, |_| None).map(|(writer, rows, _)| (writer, rows))
+    }
+
+    /// [`StudyWriter::open`], keeping only the rows `check` finds nothing wrong with (it says what is
+    /// wrong otherwise) and one row per point: a point whose kept rows differ is dropped. The file is
+    /// rewritten with the rows kept; a warning names each row dropped, so that its point is computed
+    /// again.
+    pub fn open_checked(
+        path: &Path,
+        definition: &StudyDefinition,
+        check: impl Fn(&Row) -> Option<String>,
+    ) -> Result<(Self, Vec<Row>, Vec<String>), StudyFileError> {
+        let mut warnings = Vec::new();
         let rows = if path.exists() {
-            let table = StudyTable::read(path)?;
+            let mut table = StudyTable::read(path)?;
             if table.definition != *definition {
                 let (what, detail) = difference(&table.definition, definition);
                 return Err(StudyFileError::Mismatch {
@@ -287,7 +340,33 @@ impl StudyWriter {
                     detail,
                 });
             }
-            // Rewrite what was read: drops a cut-short row and orders the rows.
+            let mut by_point: BTreeMap<usize, Vec<Row>> = BTreeMap::new();
+            // Rows follow the definition line and the column names, one per line.
+            for (k, row) in table.rows.drain(..).enumerate() {
+                match check(&row) {
+                    None => by_point.entry(row.index).or_default().push(row),
+                    Some(why) => warnings.push(format!(
+                        "{}, line {}: point {}: {why}; computed again",
+                        path.display(),
+                        k + 3,
+                        row.index
+                    )),
+                }
+            }
+            for (index, mut rows) in by_point {
+                rows.sort_by(|a, b| a.line.cmp(&b.line));
+                rows.dedup_by(|a, b| a.line == b.line);
+                if rows.len() == 1 {
+                    table.rows.extend(rows);
+                } else {
+                    warnings.push(format!(
+                        "{}: point {index} has {} different rows; computed again",
+                        path.display(),
+                        rows.len()
+                    ));
+                }
+            }
+            // Rewrite what was kept: drops a cut-short row and orders the rows.
             table.write_sorted(path)?;
             table.rows
         } else {
@@ -308,6 +387,7 @@ impl StudyWriter {
                 file,
             },
             rows,
+            warnings,
         ))
     }
 
@@ -386,12 +466,13 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<StudyTable, StudyFileErro
                 detail: format!("{detail} (compared with {})", first.display()),
             });
         }
-        for row in other.rows {
+        // Rows follow the definition line and the column names, one per line (a read refuses others).
+        for (k, row) in other.rows.into_iter().enumerate() {
             if let Some((line, from)) = seen.get(&row.index) {
                 if *line != row.line {
                     return Err(StudyFileError::Format {
                         path: path.clone(),
-                        line: 0,
+                        line: k + 3,
                         message: format!("point {} differs from its row in {}", row.index, from.display()),
                     });
                 }

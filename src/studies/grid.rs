@@ -92,7 +92,8 @@ impl Variable {
             .ok_or_else(|| StudyError::Vary {
                 spec: name.to_string(),
                 reason: format!(
-                    "unknown parameter '{name}'; use one of {}",
+                    "unknown parameter '{}'; use one of {}",
+                    crate::files::quote(name),
                     Variable::ALL.map(Variable::name).join(", ")
                 ),
             })
@@ -127,6 +128,10 @@ impl Value {
 
 /// Most values one axis may have (a 2-D study of two such axes is a million runs).
 pub const MAX_AXIS_VALUES: usize = 1000;
+
+/// Grids with more points than this run only when asked for explicitly (`study --large`): at a few
+/// points per second on a desktop, 10⁵ points are days of computing.
+pub const LARGE_GRID_POINTS: usize = 100_000;
 
 /// A varied parameter and its values, in the order given.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -172,7 +177,10 @@ impl Axis {
         }
         for (i, v) in values.iter().enumerate() {
             if values[..i].contains(v) {
-                return Err(bad(format!("the value {v} is given twice")));
+                return Err(bad(format!(
+                    "the value {} is given twice",
+                    crate::files::quote(&v.to_string())
+                )));
             }
         }
         Ok(Axis { variable, values })
@@ -180,7 +188,9 @@ impl Axis {
 }
 
 fn number(text: &str) -> Result<f64, String> {
-    let x: f64 = text.parse().map_err(|_| format!("'{text}' is not a number"))?;
+    let x: f64 = text
+        .parse()
+        .map_err(|_| format!("'{}' is not a number", crate::files::quote(text)))?;
     if x.is_finite() {
         Ok(x)
     } else {
@@ -265,20 +275,46 @@ pub struct Grid {
 
 impl Grid {
     pub fn new(axes: Vec<Axis>) -> Result<Self, StudyError> {
-        let bad = |reason: &str| StudyError::Grid(format!("--vary: {reason}"));
+        let grid = Grid { axes };
+        grid.check()?;
+        Ok(grid)
+    }
+
+    /// Checks what [`Grid::new`] and [`Axis::parse`] ensure, for a grid read from a file: one or two
+    /// axes of different parameters, each with 1 … [`MAX_AXIS_VALUES`] distinct values.
+    pub fn check(&self) -> Result<(), StudyError> {
+        let axes = &self.axes;
+        let bad = |reason: &str| Err(StudyError::Grid(format!("--vary: {reason}")));
         match axes.len() {
-            0 => return Err(bad("a study varies at least one parameter (--vary NAME=…)")),
+            0 => return bad("a study varies at least one parameter (--vary NAME=…)"),
             1 | 2 => {}
-            _ => return Err(bad("a study varies one or two parameters")),
+            n => return bad(&format!("a study varies one or two parameters, not {n}")),
         }
         if axes.len() == 2 && axes[0].variable == axes[1].variable {
-            return Err(bad("the same parameter is varied twice"));
+            return bad("the same parameter is varied twice");
         }
         let has = |v: Variable| axes.iter().any(|a| a.variable == v);
         if has(Variable::Gamma) && has(Variable::GammaFrac) {
-            return Err(bad("vary gamma or gamma-frac, not both"));
+            return bad("vary gamma or gamma-frac, not both");
         }
-        Ok(Grid { axes })
+        for axis in axes {
+            let name = axis.variable.name();
+            match axis.values.len() {
+                0 => return bad(&format!("{name} has no values")),
+                n if n > MAX_AXIS_VALUES => {
+                    return bad(&format!(
+                        "{name} has {n} values, more than the {MAX_AXIS_VALUES} an axis may have"
+                    ));
+                }
+                _ => {}
+            }
+            for (i, v) in axis.values.iter().enumerate() {
+                if axis.values[..i].contains(v) {
+                    return bad(&format!("{name}: the value {v} is given twice"));
+                }
+            }
+        }
+        Ok(())
     }
 
     pub fn len(&self) -> usize {

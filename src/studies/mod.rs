@@ -19,10 +19,16 @@ pub use runner::{ImpactSweep, PointResult, Progress, RunEnd, Study, run_points};
 
 #[derive(Debug, thiserror::Error)]
 pub enum StudyError {
-    #[error("--vary {spec}: {reason}")]
+    #[error("--vary {}: {reason}", crate::files::quote(spec))]
     Vary { spec: String, reason: String },
     #[error("{0}")]
     Grid(String),
+    #[error("--vary {axis}={} cannot run: {reason}", crate::files::quote(value))]
+    Value {
+        axis: &'static str,
+        value: String,
+        reason: String,
+    },
     #[error("cannot start the worker threads: {0}")]
     Threads(String),
     #[error("cannot write a finished point: {0}")]

@@ -4,6 +4,7 @@
 use super::grid::{Value, Variable};
 use crate::dynamics::params::ImpactPosition;
 use crate::dynamics::{FlatInput, FlatSource, InputMode, Simulation, validate};
+use crate::files::quote;
 use crate::geometry::baselines::{Baseline, MODEL_NAMES};
 use crate::geometry::domain::gamma_bounds;
 use crate::geometry::{FlatDims, FlatGeometry, FlatParams, FlatSurface, Stage};
@@ -138,7 +139,10 @@ impl StudyBase {
                     sim = s.clone();
                     preset = name.clone();
                 }
-                None => problems.push(format!("preset '{value}' was not given to the study")),
+                None => problems.push(format!(
+                    "preset '{}' was not given to the study",
+                    quote(&value.to_string())
+                )),
             }
         }
         for &(variable, value) in assignments {
@@ -147,7 +151,10 @@ impl StudyBase {
                 (Variable::Preset, _) => {}
                 (Variable::Input, _) => match InputMode::by_name(&value.to_string()) {
                     Some(m) => mode = m,
-                    None => problems.push(format!("input '{value}' is not a flat input mode")),
+                    None => problems.push(format!(
+                        "input '{}' is not a flat input mode",
+                        quote(&value.to_string())
+                    )),
                 },
                 (Variable::SpeedKmh, Some(v)) => {
                     speed = kmh_to_mps(v);
@@ -170,7 +177,11 @@ impl StudyBase {
                     }
                     Err(e) => problems.push(e),
                 },
-                (v, None) => problems.push(format!("{} takes numbers, not '{value}'", v.name())),
+                (v, None) => problems.push(format!(
+                    "{} takes numbers, not '{}'",
+                    v.name(),
+                    quote(&value.to_string())
+                )),
             }
         }
         if let Some((beta, g)) = stage_shape {
@@ -224,7 +235,12 @@ fn impact(value: &Value) -> Result<ImpactPosition, String> {
     let at = match value {
         Value::Name(n) if n == "support" => ImpactPosition::Support,
         Value::Name(n) if n == "midspan" => ImpactPosition::Midspan,
-        Value::Name(n) => return Err(format!("impact-at '{n}' is not support, midspan or a fraction")),
+        Value::Name(n) => {
+            return Err(format!(
+                "impact-at '{}' is not support, midspan or a fraction",
+                quote(n)
+            ));
+        }
         Value::Number(fraction) => ImpactPosition::Fraction { fraction: *fraction },
     };
     validate::impact_at(at).map_err(|e| e.to_string())?;
@@ -244,7 +260,11 @@ fn model_choice(name: &str, base: &FlatChoice) -> Result<(FlatChoice, Option<(f6
             _ => Err("model 'surface' needs a --surface file".into()),
         },
         _ if MODEL_NAMES.contains(&name) => Ok((FlatChoice::Baseline(name.to_string()), None)),
-        _ => Err(format!("unknown model '{name}': use {}", model_names().join(", "))),
+        _ => Err(format!(
+            "unknown model '{}': use {}",
+            quote(name),
+            model_names().join(", ")
+        )),
     }
 }
 

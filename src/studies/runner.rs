@@ -44,6 +44,69 @@ pub struct ImpactSweep {
 }
 
 impl Study {
+    /// The key and the inputs of point `index`, as its run takes them (without running it). With an
+    /// impact sweep the impact position is the sweep's result, not this.
+    pub fn inputs(&self, index: usize) -> (String, PointInputs) {
+        let point = self.grid.point(index);
+        let assignments: Vec<_> = self
+            .grid
+            .axes
+            .iter()
+            .map(|a| a.variable)
+            .zip(point.values.iter())
+            .collect();
+        (point.key(&self.grid.axes), self.base.point(&assignments).0)
+    }
+
+    /// Refuses a grid value with which no point can be set up (an unknown model, a depth no flat
+    /// has, a fraction outside 0 … 1, …), naming the axis and the value, before any point runs. A
+    /// value is refused only when it fails with every value of the other axis: `depth-mm=0` is
+    /// fine beside `model=none`.
+    pub fn check_values(&self) -> Result<(), StudyError> {
+        let axes = &self.grid.axes;
+        for (a, axis) in axes.iter().enumerate() {
+            let others: Vec<Option<&Value>> = if axes.len() == 2 {
+                axes[1 - a].values.iter().map(Some).collect()
+            } else {
+                vec![None]
+            };
+            for value in &axis.values {
+                let mut first = None;
+                for other in &others {
+                    let mut assignments = vec![(axis.variable, value)];
+                    if let Some(w) = other {
+                        assignments.push((axes[1 - a].variable, *w));
+                        // In the grid's order: a preset axis replaces the simulation first either way.
+                        if a == 1 {
+                            assignments.swap(0, 1);
+                        }
+                    }
+                    match self.base.point(&assignments).1 {
+                        Ok(_) => {
+                            first = None;
+                            break;
+                        }
+                        Err(e) => {
+                            first.get_or_insert(e);
+                        }
+                    }
+                }
+                if let Some(reason) = first {
+                    let with = match axes.len() {
+                        2 => format!(" with any {}", axes[1 - a].variable.name()),
+                        _ => String::new(),
+                    };
+                    return Err(StudyError::Value {
+                        axis: axis.variable.name(),
+                        value: value.to_string(),
+                        reason: format!("{reason}{with}"),
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
     /// Runs point `index`; None when the run was cancelled.
     pub fn compute(&self, index: usize, control: &Control) -> Option<PointResult> {
         let point = self.grid.point(index);

@@ -19,7 +19,7 @@ use text::{clip, section};
 pub use workbook::{XLSX_MAGIC, parse_workbook};
 
 /// Larger inputs are refused: one revolution is ~40 kB, so 64 MiB is a wrong file, not a big wheel.
-pub const MAX_FILE_BYTES: usize = 64 * 1024 * 1024;
+pub const MAX_FILE_BYTES: usize = crate::files::cap::ROUGHNESS as usize;
 /// Fewer points carry no usable shape (a cubic spline needs four).
 pub const MIN_POINTS: usize = 4;
 
@@ -146,6 +146,9 @@ pub enum ParseError {
     },
     #[error("{file} is not a readable .xlsx workbook: {reason}")]
     Workbook { file: String, reason: String },
+    /// A workbook past a size cap, checked before the workbook is unpacked: the cap and the value.
+    #[error("{file} is refused unread: {reason}")]
+    WorkbookTooLarge { file: String, reason: String },
     /// A problem on a row of a workbook's first sheet (rows count as the sheet numbers them).
     #[error("{file}, row {row}: {problem}")]
     Row {

@@ -176,11 +176,20 @@ pub(super) fn value(
 }
 
 /// Keeps messages readable when a "number" is a whole binary blob. An undecodable byte shows as '?': the
-/// replacement character is in no font the explorer has.
+/// replacement character is in no font the explorer has; control bytes but TAB are escaped (`\u{1b}`), so that a
+/// message never moves a terminal's cursor or changes its colours.
 pub(super) fn clip(s: &str) -> String {
     let s = match s.char_indices().nth(40) {
         Some((i, _)) => format!("{}…", &s[..i]),
         None => s.to_string(),
     };
-    s.replace('\u{fffd}', "?")
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '\u{fffd}' => out.push('?'),
+            c if c.is_control() && c != '\t' => out.extend(c.escape_debug()),
+            c => out.push(c),
+        }
+    }
+    out
 }
