@@ -132,3 +132,73 @@ fn bad_profiles_and_options_are_named() {
     let e = failure(&["jump", "--tolerance-um", "-1"]);
     assert!(e.contains("search tolerance"), "{e}");
 }
+
+#[test]
+fn a_wheel_file_cut_short_of_its_flange_back_is_placed_by_it_with_a_warning() {
+    let dir = tempfile::tempdir().unwrap();
+    let shipped = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/profiles/S1002.csv")).unwrap();
+    // The shipped S1002 without its first 0.4 mm (rows from y = −69.6 mm on).
+    let cut: String = shipped
+        .lines()
+        .filter(|l| l.starts_with('y') || l.split(',').next().unwrap().parse::<f64>().unwrap() >= -69.6)
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let path = dir.path().join("s1002-cut.csv");
+    std::fs::write(&path, cut).unwrap();
+    let file = path.to_str().unwrap();
+    let layout = [
+        "--rail",
+        "60E1",
+        "--back-to-back-mm",
+        "1360",
+        "--lateral-mm",
+        "6",
+        "--json",
+    ];
+    let named = json(&[&["contact", "--wheel", "S1002"][..], &layout].concat());
+    let mut with_file = [&["contact", "--wheel", file][..], &layout].concat();
+    let out = wheelflat(&with_file);
+    assert!(out.status.success());
+    let from_file: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    // The file's points are the built-in ones with z rounded to 1e-6 mm: a tread contact (gap curvature
+    // across ≈ 1 /m) moves by up to 10 µm for that (1.5 µm measured), its angle by that over the rail's
+    // R300 crown (< 2e-3°), its radius by that times the tread's slope.
+    for side in ["right", "left"] {
+        for (key, tolerance) in [
+            ("y_wheel_mm", 0.01),
+            ("rolling_radius_mm", 1e-3),
+            ("contact_angle_deg", 2e-3),
+        ] {
+            let (a, b) = (
+                named[side][key].as_f64().unwrap(),
+                from_file[side][key].as_f64().unwrap(),
+            );
+            assert!((a - b).abs() < tolerance, "{side}.{key}: {a} vs {b}");
+        }
+    }
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.starts_with("warning: wheel profile '")
+            && stderr.contains("0.400 mm short of its flange back at y = -70.000 mm")
+            && stderr.contains("--flange-back-mm"),
+        "{stderr}"
+    );
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    // Given the distance, the warning names it and no hint.
+    with_file.extend(["--flange-back-mm", "70"]);
+    let out = wheelflat(&with_file);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success() && !stderr.contains("--flange-back-mm"), "{stderr}");
+    let e = failure(&["contact", "--wheel", "S1002", "--flange-back-mm", "500"]);
+    assert!(
+        e.contains("flange back distance = 0.5 is outside its allowed range"),
+        "{e}"
+    );
+}
+
+#[cfg(unix)]
+#[test]
+fn an_endless_device_is_not_a_profile() {
+    let e = failure(&["contact", "--wheel", "/dev/zero"]);
+    assert!(e.contains("larger than 64 MB, the limit for a profile file"), "{e}");
+}

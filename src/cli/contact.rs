@@ -42,17 +42,36 @@ pub struct PairArgs {
     /// Wheelset back-to-back distance, mm (1353; 1360 on some networks).
     #[arg(long = "back-to-back-mm", value_name = "B", default_value_t = 1353.0)]
     pub back_to_back_mm: f64,
+    /// Distance of the wheel's flange back (inner face) from its profile's origin, the nominal rolling
+    /// circle, mm (CONTACT's FBPOS). Default: the profile's own (a standard's, or a near-vertical back
+    /// face the file begins with), else EN 13715's 70 mm.
+    #[arg(long = "flange-back-mm", value_name = "F")]
+    pub flange_back_mm: Option<f64>,
+}
+
+/// A profile file's text, read within the profile size cap (a device or a huge file is refused).
+pub fn read_profile_text(path: &std::path::Path) -> std::io::Result<String> {
+    use crate::files::{ReadError, cap, read_text_capped};
+    read_text_capped(path, cap::PROFILE).map_err(|e| match e {
+        ReadError::Io { source, .. } => source,
+        ReadError::TooLarge { limit_mb, .. } => std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!("larger than {limit_mb} MB, the limit for a profile file (is it the right file?)"),
+        ),
+        ReadError::NotText { .. } => std::io::Error::new(std::io::ErrorKind::InvalidData, "not UTF-8 text"),
+    })
 }
 
 impl PairArgs {
     /// The wheelset (nominal radius `radius`, m) and the track.
     pub fn build(&self, radius: f64) -> anyhow::Result<(Wheelset, Track)> {
-        let read = |p: &std::path::Path| std::fs::read_to_string(p);
+        let read = read_profile_text;
         let wheel = load(
             &self.wheel,
             &ReadOptions {
                 flip_z: self.wheel_z_up,
                 mirror_y: self.mirror_wheel.then_some(true),
+                flange_back: self.flange_back_mm.map(mm_to_m),
                 ..ReadOptions::new(ProfileKind::Wheel)
             },
             read,
@@ -85,6 +104,15 @@ impl PairArgs {
                 radius,
             },
         )?;
+        // On stderr, so that the output stays machine-readable.
+        for w in wheelset.warnings() {
+            let hint = if self.flange_back_mm.is_none() {
+                " (--flange-back-mm sets it)"
+            } else {
+                ""
+            };
+            eprintln!("warning: {w}{hint}");
+        }
         Ok((wheelset, track))
     }
 }
@@ -277,5 +305,5 @@ fn write_wheel(out: &mut dyn Write, side: &str, w: &WheelRow) -> std::io::Result
 
 /// The profile given by name or file, for `profile-export`.
 pub fn load_profile(spec: &str, kind: ProfileKind) -> anyhow::Result<Profile> {
-    Ok(load(spec, &ReadOptions::new(kind), |p| std::fs::read_to_string(p))?)
+    Ok(load(spec, &ReadOptions::new(kind), read_profile_text)?)
 }

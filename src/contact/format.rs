@@ -2,9 +2,9 @@
 //! CSV this library writes (`y_mm,z_mm` in the conventions of [`super`]). Everything is parsed from text;
 //! reading the file is the caller's business. Errors name the profile and the line.
 
-use super::ContactError;
-use super::profile::Profile;
+use super::profile::{MAX_EXTENT, MAX_POINTS, MIN_SPACING, Profile};
 use super::standard::ProfileKind;
+use super::{ContactError, Number};
 use crate::units::m_to_mm;
 use thiserror::Error;
 
@@ -47,6 +47,9 @@ pub struct ReadOptions {
     /// Mirror y. `None`: for a wheel, mirror when the flange (the largest z) lies at the high-y end, so
     /// that the flange is toward −y; a rail is left as it is.
     pub mirror_y: Option<bool>,
+    /// A wheel's flange back distance from its nominal rolling circle, m (positive; CONTACT's FBPOS
+    /// with the sign turned). `None`: the profile's own, else the default of [`super::placement`].
+    pub flange_back: Option<f64>,
 }
 
 impl ReadOptions {
@@ -56,6 +59,24 @@ impl ReadOptions {
             unit: 1e-3,
             flip_z: false,
             mirror_y: None,
+            flange_back: None,
+        }
+    }
+
+    /// `profile` with the flange back these options give (a wheel's; a rail has none), checked.
+    fn place(&self, profile: Profile) -> Result<Profile, FormatError> {
+        match self.flange_back {
+            Some(distance) if profile.kind == ProfileKind::Wheel => {
+                // Past the flange (its tip is some 55 mm in) and within a wheel's width.
+                super::check_range("flange back distance", distance, 0.02, 0.2, "0.02 … 0.2 m").map_err(|source| {
+                    FormatError::Profile {
+                        name: profile.name.clone(),
+                        source,
+                    }
+                })?;
+                Ok(profile.with_flange_back(-distance))
+            }
+            _ => Ok(profile),
         }
     }
 }
@@ -64,8 +85,19 @@ impl ReadOptions {
 fn numbers(line: &str) -> Result<Vec<f64>, String> {
     line.split(|c: char| c == ',' || c == ';' || c.is_whitespace())
         .filter(|t| !t.is_empty())
-        .map(|t| t.parse::<f64>().map_err(|_| format!("'{t}' is not a number")))
+        .map(|t| {
+            t.parse::<f64>()
+                .map_err(|_| format!("'{}' is not a number", excerpt(t)))
+        })
         .collect()
+}
+
+/// At most the first 24 characters of `token` (a garbage file's token can be a whole binary line).
+fn excerpt(token: &str) -> String {
+    match token.char_indices().nth(24) {
+        Some((end, _)) => format!("{}…", &token[..end]),
+        None => token.to_string(),
+    }
 }
 
 /// Points (file line, y, z) from `lines`, skipping blank lines, `#` and `!` comments and a header line
@@ -90,6 +122,11 @@ fn collect_points<'a>(
                 if !(v[0].is_finite() && v[1].is_finite()) {
                     return Err(err("y and z must be finite".into()));
                 }
+                if points.len() == MAX_POINTS {
+                    return Err(err(format!(
+                        "more than {MAX_POINTS} points, the most a profile may have"
+                    )));
+                }
                 points.push((no, v[0], v[1]));
             }
             Ok(v) => return Err(err(format!("expected two columns y z, found {}", v.len()))),
@@ -107,8 +144,25 @@ fn build(name: &str, mut points: Vec<(usize, f64, f64)>, options: &ReadOptions) 
         return Err(FormatError::Empty { name: name.to_string() });
     }
     for p in &mut points {
+        let (y, z) = (p.1, p.2);
         p.1 *= options.unit;
         p.2 *= options.unit * if options.flip_z { -1.0 } else { 1.0 };
+        // NaN (an overflow of a huge unit) fails the comparison as well.
+        if !(p.1.abs() <= MAX_EXTENT && p.2.abs() <= MAX_EXTENT) {
+            return Err(FormatError::Line {
+                name: name.to_string(),
+                line: p.0,
+                message: format!(
+                    "y = {}, z = {} is y = {} mm, z = {} mm at {} m per file unit: a profile lies within ±{} mm of its origin (is the unit right?)",
+                    Number(y),
+                    Number(z),
+                    Number(m_to_mm(p.1)),
+                    Number(m_to_mm(p.2)),
+                    Number(options.unit),
+                    m_to_mm(MAX_EXTENT)
+                ),
+            });
+        }
     }
     if points.len() >= 2 && points[points.len() - 1].1 < points[0].1 {
         points.reverse();
@@ -126,23 +180,38 @@ fn build(name: &str, mut points: Vec<(usize, f64, f64)>, options: &ReadOptions) 
         }
         points.reverse();
     }
-    if let Some(w) = points.windows(2).find(|w| w[1].1 <= w[0].1 || w[1].1.is_nan()) {
+    if let Some(w) = points
+        .windows(2)
+        .find(|w| w[1].1 <= w[0].1 || w[1].1.is_nan() || w[1].1 - w[0].1 < MIN_SPACING)
+    {
+        let close = w[1].1 > w[0].1;
         return Err(FormatError::Line {
             name: name.to_string(),
             line: w[1].0,
-            message: format!(
-                "y = {} does not follow y = {} (line {}): y must run one way without repeats",
-                w[1].1 / options.unit,
-                w[0].1 / options.unit,
-                w[0].0
-            ),
+            message: if close {
+                format!(
+                    "y = {} lies within {} mm of y = {} (line {}): points must be further apart",
+                    Number(w[1].1 / options.unit),
+                    m_to_mm(MIN_SPACING),
+                    Number(w[0].1 / options.unit),
+                    w[0].0
+                )
+            } else {
+                format!(
+                    "y = {} does not follow y = {} (line {}): y must run one way without repeats",
+                    Number(w[1].1 / options.unit),
+                    Number(w[0].1 / options.unit),
+                    w[0].0
+                )
+            },
         });
     }
     let yz: Vec<(f64, f64)> = points.iter().map(|p| (p.1, p.2)).collect();
-    Profile::from_points(name, options.kind, &yz).map_err(|source| FormatError::Profile {
+    let profile = Profile::from_points(name, options.kind, &yz).map_err(|source| FormatError::Profile {
         name: name.to_string(),
         source,
-    })
+    })?;
+    options.place(profile)
 }
 
 /// A two-column y–z text or CSV profile.
@@ -160,6 +229,20 @@ pub fn parse_simpack(
     kind: ProfileKind,
     mirror_y: Option<bool>,
 ) -> Result<Profile, FormatError> {
+    parse_simpack_with(
+        name,
+        text,
+        &ReadOptions {
+            mirror_y,
+            ..ReadOptions::new(kind)
+        },
+    )
+}
+
+/// As [`parse_simpack`], with the kind, `mirror_y` and `flange_back` of `options` (its unit and z
+/// direction are SIMPACK's).
+pub fn parse_simpack_with(name: &str, text: &str, options: &ReadOptions) -> Result<Profile, FormatError> {
+    let kind = options.kind;
     let mut per_metre = 1000.0;
     let mut inside = false;
     let mut seen_block = false;
@@ -196,10 +279,9 @@ pub fn parse_simpack(
     }
     let points = collect_points(name, data.into_iter())?;
     let options = ReadOptions {
-        kind,
         unit: 1.0 / per_metre,
         flip_z: kind == ProfileKind::Rail,
-        mirror_y,
+        ..*options
     };
     build(name, points, &options)
 }
@@ -228,7 +310,7 @@ pub fn load(
                 wanted: kind_name(kind),
             });
         }
-        return Ok(Profile::standard(s));
+        return options.place(Profile::standard(s));
     }
     let path = std::path::Path::new(spec);
     let text = read(path).map_err(|e| {
@@ -252,7 +334,7 @@ pub fn load(
     })?;
     let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
     match ext.as_deref() {
-        Some("prw") | Some("prr") => parse_simpack(spec, &text, kind, options.mirror_y),
+        Some("prw") | Some("prr") => parse_simpack_with(spec, &text, options),
         _ => parse_columns(spec, &text, options),
     }
 }

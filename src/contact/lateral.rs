@@ -9,8 +9,11 @@
 
 use super::hertz::{Elastic, coefficient};
 use super::placement::{Track, Wheelset};
-use super::search::{SearchOptions, right_point_in_pose, solve};
-use super::{ContactError, check_range};
+use super::search::{SearchOptions, right_point_in_pose, search_start, solve};
+use super::{ContactError, check_range, grid_points};
+
+/// Most points of a clearance grid: a profile's widest extent (2 m) at 0.02 mm.
+const MAX_POINTS: usize = 100_000;
 
 /// The right wheel's gap to its rail on a uniform grid of local wheel y around the contact point.
 #[derive(Debug, Clone, PartialEq)]
@@ -45,7 +48,9 @@ impl Clearance {
         let nominal = solve(wheelset, track, lateral, search)?;
         let y0 = nominal.right.wheel_y;
         let (lo, hi) = wheelset.right.range();
-        let lo = lo + search.back_margin;
+        let lo = search_start(lo, wheelset.right_flange_back, search.back_margin);
+        // The walk's points are bounded by the profile's width; refuse a grid too fine for it at once.
+        grid_points("the clearance grid", ((hi - lo) / step).ceil(), step, MAX_POINTS)?;
         // Walk outward from the contact point while the gap stays within the limit (and the profile lasts).
         let walk = |direction: f64| {
             let mut found = Vec::new();

@@ -67,8 +67,65 @@ pub enum ContactError {
         "no Hertz contact: the relative curvatures are A = {a} 1/m and B = {b} 1/m (both must be positive; a conformal contact needs a non-Hertzian model)"
     )]
     NotHertzian { a: f64, b: f64 },
+    #[error("profile '{name}': point {index} (counting from 0) lies within {limit_mm} mm of the one before it in y")]
+    TooClose { name: String, index: usize, limit_mm: f64 },
+    #[error("profile '{name}' has {found} points, more than the {limit} a profile may have")]
+    TooManyPoints { name: String, found: usize, limit: usize },
+    #[error(
+        "profile '{name}': point {index} (counting from 0) at y = {y_mm} mm, z = {z_mm} mm lies beyond ±{limit_mm} mm, the largest extent of a profile"
+    )]
+    BeyondExtent {
+        name: String,
+        index: usize,
+        y_mm: Number,
+        z_mm: Number,
+        limit_mm: f64,
+    },
+    #[error("{what} would need {points} points at a step of {step_mm} mm, more than its limit of {limit}")]
+    GridTooLarge {
+        what: &'static str,
+        points: Number,
+        step_mm: Number,
+        limit: usize,
+    },
     #[error(transparent)]
     Flat(#[from] crate::geometry::ParamError),
+}
+
+/// A number in a message: plain while it reads well, in exponent form when it is huge or tiny (a
+/// hostile file's 1e300 is not printed with 300 digits).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Number(pub f64);
+
+impl std::fmt::Display for Number {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let v = self.0;
+        if v != 0.0 && v.is_finite() && !(1e-4..1e6).contains(&v.abs()) {
+            // Six significant digits, without trailing zeros: 1e300, 2.00067e-313.
+            let text = format!("{v:.5e}");
+            let (mantissa, exponent) = text.split_once('e').unwrap_or((&text, "0"));
+            let mantissa = mantissa.trim_end_matches('0').trim_end_matches('.');
+            write!(f, "{mantissa}e{exponent}")
+        } else {
+            write!(f, "{v}")
+        }
+    }
+}
+
+/// `points` (a grid's point count of `step`, m, as computed in f64) as a count, refused beyond `limit`
+/// before anything is allocated for it.
+pub(crate) fn grid_points(what: &'static str, points: f64, step: f64, limit: usize) -> Result<usize, ContactError> {
+    // NaN fails the comparison as well.
+    if points >= 0.0 && points <= limit as f64 {
+        Ok(points as usize)
+    } else {
+        Err(ContactError::GridTooLarge {
+            what,
+            points: Number(points),
+            step_mm: Number(crate::units::m_to_mm(step)),
+            limit,
+        })
+    }
 }
 
 /// Checks that `value` is finite and inside [lo, hi].

@@ -1,5 +1,13 @@
 //! The profiles on the track: rails canted and set to gauge, wheels set to their back-to-back distance
 //! (frames and signs in [`super`]).
+//!
+//! # Where a wheel sits
+//! A wheel profile is placed by its own frame (y = 0 on the nominal rolling circle, as SIMPACK and
+//! CONTACT define it) and the y of its flange back: the inner faces are the back-to-back distance apart.
+//! The flange back is the profile's own ([`Profile::flange_back`]: the standard's, a near-vertical face the
+//! file's points begin with, or one given, like CONTACT's FBPOS), else [`DEFAULT_FLANGE_BACK`] from the
+//! rolling circle. Where the points begin is not the flange back: measured and exchanged files often stop
+//! short of it, and taking their first point for it would move the wheel by as much.
 
 use super::profile::Profile;
 use super::standard::ProfileKind;
@@ -87,6 +95,53 @@ fn gauge_point(p: &Profile, depth: f64) -> Option<f64> {
     crate::numerics::brent_root(f, pts[below].0, pts[below + 1].0, 1e-12)
 }
 
+/// Distance from the nominal rolling circle (tape circle) to the flange back face of a wheel whose
+/// profile does not say, m: EN 13715's 70 mm (S1002), which TB/T 449's LMA and LMB10 share.
+pub const DEFAULT_FLANGE_BACK: f64 = 0.070;
+
+/// A profile that reaches to within this of its flange back reaches it, m (a file's rounding).
+const FACE_REACHED: f64 = 1e-6;
+
+/// y of the flange back of `wheel` in its frame, m: its own, else [`DEFAULT_FLANGE_BACK`] inward.
+pub fn flange_back(wheel: &Profile) -> f64 {
+    wheel.flange_back().unwrap_or(-DEFAULT_FLANGE_BACK)
+}
+
+/// What a user should know about where `wheel` sits: it stops short of the flange back it is placed by
+/// (then the part that is missing cannot touch), or reaches beyond it.
+pub fn placement_warning(wheel: &Profile) -> Option<String> {
+    let back = flange_back(wheel);
+    let start = wheel.range().0;
+    let mm = crate::units::m_to_mm;
+    let whence = if wheel.flange_back().is_some() {
+        String::new()
+    } else {
+        format!(
+            " ({} mm inward of the rolling circle, EN 13715's distance: give the wheel's own if it differs)",
+            mm(DEFAULT_FLANGE_BACK)
+        )
+    };
+    if start > back + FACE_REACHED {
+        Some(format!(
+            "wheel profile '{}' starts at y = {:.3} mm, {:.3} mm short of its flange back at y = {:.3} mm{whence}: it is placed by the flange back, not by its first point",
+            wheel.name,
+            mm(start),
+            mm(start - back),
+            mm(back)
+        ))
+    } else if start < back - FACE_REACHED {
+        Some(format!(
+            "wheel profile '{}' starts at y = {:.3} mm, {:.3} mm beyond its flange back at y = {:.3} mm{whence}",
+            wheel.name,
+            mm(start),
+            mm(back - start),
+            mm(back)
+        ))
+    } else {
+        None
+    }
+}
+
 /// Wheelset layout.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct WheelsetOptions {
@@ -115,6 +170,9 @@ pub struct Wheelset {
     /// back-to-back distance plus the flange back's distance from the nominal circle.
     pub right_offset: f64,
     pub left_offset: f64,
+    /// y of each wheel's flange back in its profile's frame, m ([`flange_back`]).
+    pub right_flange_back: f64,
+    pub left_flange_back: f64,
     pub options: WheelsetOptions,
 }
 
@@ -127,24 +185,41 @@ impl Wheelset {
     pub fn with_wheels(right: Profile, left: Profile, options: WheelsetOptions) -> Result<Self, ContactError> {
         check_range("back-to-back", options.back_to_back, 0.5, 2.5, "0.5 … 2.5 m")?;
         check_range("wheel radius", options.radius, 0.1, 1.0, "0.1 … 1 m")?;
+        let (right_flange_back, left_flange_back) = (flange_back(&right), flange_back(&left));
         Ok(Self {
-            right_offset: options.back_to_back / 2.0 - right.range().0,
-            left_offset: options.back_to_back / 2.0 - left.range().0,
+            right_offset: options.back_to_back / 2.0 - right_flange_back,
+            left_offset: options.back_to_back / 2.0 - left_flange_back,
+            right_flange_back,
+            left_flange_back,
             right,
             left,
             options,
         })
     }
 
-    /// The same wheelset with another right wheel (same flange back position assumed from its profile).
+    /// The same wheelset with another right wheel, placed by its own flange back.
     pub fn with_right(&self, right: Profile) -> Self {
+        let right_flange_back = flange_back(&right);
         Self {
-            right_offset: self.options.back_to_back / 2.0 - right.range().0,
+            right_offset: self.options.back_to_back / 2.0 - right_flange_back,
+            right_flange_back,
             right,
             left: self.left.clone(),
             left_offset: self.left_offset,
+            left_flange_back: self.left_flange_back,
             options: self.options,
         }
+    }
+
+    /// What a user should know about where the wheels sit ([`placement_warning`]), once per profile.
+    pub fn warnings(&self) -> Vec<String> {
+        let mut out: Vec<String> = placement_warning(&self.right).into_iter().collect();
+        if let Some(w) = placement_warning(&self.left)
+            && !out.contains(&w)
+        {
+            out.push(w);
+        }
+        out
     }
 }
 

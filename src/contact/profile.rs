@@ -1,8 +1,8 @@
 //! A wheel or rail profile as the contact search uses it: z(y) in metres on a uniform grid, interpolated
 //! by a natural cubic spline, so that value, slope and curvature are available anywhere in O(1).
 
-use super::ContactError;
 use super::standard::{ProfileKind, Standard};
+use super::{ContactError, Number, grid_points};
 use crate::units::mm_to_m;
 
 /// Grid step of every profile, m. Fine enough that the spline's error (~h⁴·z''''/384) stays far below a
@@ -11,6 +11,25 @@ pub const GRID_STEP: f64 = 0.05e-3;
 
 /// At least this many points make a profile (a cubic needs four).
 pub const MIN_POINTS: usize = 4;
+
+/// At most this many points make a profile (measured ones have a few thousand).
+pub const MAX_POINTS: usize = 100_000;
+
+/// Every point of a profile lies within this of its origin in y and in z, m: a wheel is some 140 mm
+/// wide, a rail head 75 mm; beyond a metre a file is in the wrong unit (or not a profile).
+pub const MAX_EXTENT: f64 = 1.0;
+
+/// Neighbouring points of a profile lie at least this far apart in y, m: closer, the spline through
+/// them divides by the gap squared (files give y to a micrometre or so).
+pub const MIN_SPACING: f64 = 1e-9;
+
+/// Most grid points of a profile: its widest extent on the grid.
+const MAX_GRID_POINTS: usize = (2.0 * MAX_EXTENT / GRID_STEP) as usize + 2;
+
+/// A wheel's points that start with a segment steeper than this begin at its flange back face (the
+/// inner face, vertical in the profile's section). The standards' flange-back arcs (R20.5 on S1002) are
+/// this steep only within 0.08 mm of the face, so a file cut short by more is not mistaken for one.
+const FACE_SLOPE_DEG: f64 = 85.0;
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Profile {
@@ -23,6 +42,9 @@ pub struct Profile {
     z: Vec<f64>,
     /// Spline second derivatives at the grid points.
     m: Vec<f64>,
+    /// y of a wheel's flange back (its inner face) in the profile's frame, m, where the profile says
+    /// where it is: a standard's, a face the points begin with, or one given.
+    flange_back: Option<f64>,
 }
 
 impl Profile {
@@ -35,16 +57,37 @@ impl Profile {
         let z = (0..=n)
             .map(|i| mm_to_m(shape.eval(crate::units::m_to_mm(a + step * i as f64)).0))
             .collect();
-        Self::on_grid(standard.name().to_string(), standard.kind(), a, step, z)
+        let flange_back = (standard.kind() == ProfileKind::Wheel).then_some(a);
+        Self::on_grid(standard.name().to_string(), standard.kind(), a, step, z, flange_back)
     }
 
     /// A profile through `points` (y, z) in metres, y strictly increasing; resampled onto the grid by a
-    /// natural cubic spline through the points.
+    /// natural cubic spline through the points. A wheel whose points begin with a near-vertical segment
+    /// has its flange back there.
     pub fn from_points(name: &str, kind: ProfileKind, points: &[(f64, f64)]) -> Result<Self, ContactError> {
         if points.len() < MIN_POINTS {
             return Err(ContactError::TooFewPoints {
                 name: name.to_string(),
                 found: points.len(),
+            });
+        }
+        if points.len() > MAX_POINTS {
+            return Err(ContactError::TooManyPoints {
+                name: name.to_string(),
+                found: points.len(),
+                limit: MAX_POINTS,
+            });
+        }
+        // NaN fails the comparison as well.
+        let within = |v: f64| v.abs() <= MAX_EXTENT;
+        if let Some(index) = points.iter().position(|&(y, z)| !(within(y) && within(z))) {
+            let (y, z) = points[index];
+            return Err(ContactError::BeyondExtent {
+                name: name.to_string(),
+                index,
+                y_mm: Number(crate::units::m_to_mm(y)),
+                z_mm: Number(crate::units::m_to_mm(z)),
+                limit_mm: crate::units::m_to_mm(MAX_EXTENT),
             });
         }
         if let Some(i) = points.windows(2).position(|w| w[1].0 <= w[0].0 || w[1].0.is_nan()) {
@@ -53,10 +96,22 @@ impl Profile {
                 index: i + 1,
             });
         }
+        if let Some(i) = points.windows(2).position(|w| w[1].0 - w[0].0 < MIN_SPACING) {
+            return Err(ContactError::TooClose {
+                name: name.to_string(),
+                index: i + 1,
+                limit_mm: crate::units::m_to_mm(MIN_SPACING),
+            });
+        }
         let (ys, zs): (Vec<f64>, Vec<f64>) = points.iter().copied().unzip();
         let m = natural_spline(&ys, &zs);
         let (a, b) = (ys[0], ys[ys.len() - 1]);
-        let n = ((b - a) / GRID_STEP).ceil().max(3.0) as usize;
+        let n = grid_points(
+            "the profile's grid",
+            ((b - a) / GRID_STEP).ceil().max(3.0),
+            GRID_STEP,
+            MAX_GRID_POINTS,
+        )?;
         let step = (b - a) / n as f64;
         let mut k = 0;
         let z = (0..=n)
@@ -68,10 +123,12 @@ impl Profile {
                 spline_segment(ys[k], ys[k + 1] - ys[k], zs[k], zs[k + 1], m[k], m[k + 1], y).0
             })
             .collect();
-        Ok(Self::on_grid(name.to_string(), kind, a, step, z))
+        let face = FACE_SLOPE_DEG.to_radians().tan();
+        let flange_back = (kind == ProfileKind::Wheel && (zs[1] - zs[0]) / (ys[1] - ys[0]) > face).then_some(a);
+        Ok(Self::on_grid(name.to_string(), kind, a, step, z, flange_back))
     }
 
-    fn on_grid(name: String, kind: ProfileKind, start: f64, step: f64, z: Vec<f64>) -> Self {
+    fn on_grid(name: String, kind: ProfileKind, start: f64, step: f64, z: Vec<f64>, flange_back: Option<f64>) -> Self {
         let ys: Vec<f64> = (0..z.len()).map(|i| start + step * i as f64).collect();
         let m = natural_spline(&ys, &z);
         Self {
@@ -82,7 +139,20 @@ impl Profile {
             inv_step: 1.0 / step,
             z,
             m,
+            flange_back,
         }
+    }
+
+    /// y of a wheel's flange back (its inner face) in the profile's frame, m, if the profile says where
+    /// it is (see [`super::placement`] for the rule when it does not).
+    pub fn flange_back(&self) -> Option<f64> {
+        self.flange_back
+    }
+
+    /// The same profile with its flange back at y (m, in the profile's frame).
+    pub fn with_flange_back(mut self, y: f64) -> Self {
+        self.flange_back = Some(y);
+        self
     }
 
     /// The range of y the profile covers, m.
@@ -124,7 +194,7 @@ impl Profile {
     /// The same profile with z replaced by `f(y, z)` on the grid (used to cut a flat into a tread).
     pub fn mapped(&self, name: String, f: impl Fn(f64, f64) -> f64) -> Self {
         let z = self.points().map(|(y, z)| f(y, z)).collect();
-        Self::on_grid(name, self.kind, self.start, self.step, z)
+        Self::on_grid(name, self.kind, self.start, self.step, z, self.flange_back)
     }
 }
 

@@ -10,7 +10,7 @@
 
 use super::placement::{Track, Wheelset};
 use super::profile::Profile;
-use super::{ContactError, check_range};
+use super::{ContactError, check_range, grid_points};
 use serde::Serialize;
 
 /// A wheel's tread as the search sees it: z(y) with slope and curvature, in the wheel's local frame.
@@ -115,11 +115,19 @@ struct SideGeometry<'a, T: Tread> {
     side: Side,
     tread: &'a T,
     offset: f64,
+    /// y of the wheel's flange back in the tread's frame, m.
+    flange_back: f64,
     radius: f64,
     track: &'a Track,
 }
 
 impl<T: Tread> SideGeometry<'_, T> {
+    /// The searched part of the tread: from [`search_start`] to its end.
+    fn searched(&self, options: &SearchOptions) -> (f64, f64) {
+        let (a, b) = self.tread.range();
+        (search_start(a, self.flange_back, options.back_margin), b)
+    }
+
     /// The wheel point at local y in the side frame (u, Z), and the gap Z − Z_rail(u).
     #[inline]
     fn point(&self, pose: &Pose, y: f64) -> (f64, f64, f64) {
@@ -165,13 +173,18 @@ impl<T: Tread> SideGeometry<'_, T> {
     }
 
     /// The coarse scan's grid over the wheel profile, with the tread's z there (the same in every pose).
-    fn scan(&self, options: &SearchOptions) -> Scan {
-        let (a, b) = self.tread.range();
-        let a = a + options.back_margin;
-        let n = (((b - a) / options.scan_step).ceil() as usize).max(2);
+    fn scan(&self, options: &SearchOptions) -> Result<Scan, ContactError> {
+        let (a, b) = self.searched(options);
+        let n = grid_points(
+            "the contact search's scan",
+            ((b - a) / options.scan_step).ceil(),
+            options.scan_step,
+            MAX_SCAN_POINTS,
+        )?
+        .max(2);
         let h = (b - a) / n as f64;
         let z = (0..=n).map(|i| self.tread.z(a + h * i as f64)).collect();
-        Scan { start: a, step: h, z }
+        Ok(Scan { start: a, step: h, z })
     }
 
     /// The contact candidates, the touching one first: the refined local minima of the gap, lowest
@@ -191,8 +204,8 @@ impl<T: Tread> SideGeometry<'_, T> {
     /// The candidates `prev` refined again in this pose within a scan step of where they were, lowest
     /// first, with the kept point as in [`Self::candidates`].
     fn refined(&self, pose: &Pose, options: &SearchOptions, prev: &[(f64, f64)], keep: Option<Keep>) -> Candidates {
-        let (a, b) = self.tread.range();
-        let (a, h) = (a + options.back_margin, options.scan_step);
+        let (a, b) = self.searched(options);
+        let h = options.scan_step;
         let mut found: Candidates = prev
             .iter()
             .filter(|p| keep.is_none_or(|k| p.0 != k.wheel_y))
@@ -274,6 +287,16 @@ struct Scan {
 /// No wheel profile reaches further than this from its nominal circle, m (a flange is about 30 mm high).
 const Z_REACH: f64 = 0.1;
 
+/// Most points of a coarse scan: a profile's widest extent (2 m) at 0.02 mm, forty times the default
+/// step's points on a real profile.
+const MAX_SCAN_POINTS: usize = 100_000;
+
+/// Where the search over a wheel's tread begins, m: `back_margin` past its flange back `flange_back`, or
+/// the profile's first point `start` where that lies further out (a profile cut short of its back face).
+pub(crate) fn search_start(start: f64, flange_back: f64, back_margin: f64) -> f64 {
+    start.max(flange_back + back_margin)
+}
+
 /// Local minima of the coarse scan refined per side, lowest first.
 const REFINED_MINIMA: usize = 3;
 
@@ -349,14 +372,15 @@ pub fn wheel_outline(
     contact: &WheelsetContact,
     every: usize,
 ) -> Vec<(f64, f64)> {
-    let (tread, offset) = match side {
-        Side::Right => (&wheelset.right, wheelset.right_offset),
-        Side::Left => (&wheelset.left, wheelset.left_offset),
+    let (tread, offset, flange_back) = match side {
+        Side::Right => (&wheelset.right, wheelset.right_offset, wheelset.right_flange_back),
+        Side::Left => (&wheelset.left, wheelset.left_offset, wheelset.left_flange_back),
     };
     let geometry = SideGeometry {
         side,
         tread,
         offset,
+        flange_back,
         radius: wheelset.options.radius,
         track,
     };
@@ -379,6 +403,7 @@ pub fn right_point_in_pose(wheelset: &Wheelset, track: &Track, contact: &Wheelse
         side: Side::Right,
         tread: &wheelset.right,
         offset: wheelset.right_offset,
+        flange_back: wheelset.right_flange_back,
         radius: wheelset.options.radius,
         track,
     };
@@ -418,6 +443,7 @@ pub fn solve_with_right<T: Tread>(
             side: Side::Right,
             tread: right,
             offset: wheelset.right_offset,
+            flange_back: wheelset.right_flange_back,
             radius,
             track,
         },
@@ -425,12 +451,13 @@ pub fn solve_with_right<T: Tread>(
             side: Side::Left,
             tread: &wheelset.left,
             offset: wheelset.left_offset,
+            flange_back: wheelset.left_flange_back,
             radius,
             track,
         },
     );
     let lateral_mm = crate::units::m_to_mm(lateral);
-    let scans = (sides.0.scan(options), sides.1.scan(options));
+    let scans = (sides.0.scan(options)?, sides.1.scan(options)?);
     let lowest = |pose: &Pose| -> Result<(Candidates, Candidates), ContactError> {
         let r = sides.0.candidates(pose, &scans.0, keep_right);
         let l = sides.1.minima(pose, &scans.1);

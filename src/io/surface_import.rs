@@ -8,17 +8,19 @@ use std::path::{Path, PathBuf};
 
 /// The header line the export writes.
 pub const SURFACE_HEADER: &str = "x_mm,y_mm,depth_mm";
-/// Larger files are not depth maps (the export's default grid is about 1.5 MB).
-const MAX_SURFACE_BYTES: u64 = 256 << 20;
+/// Most nodes of a depth map (the export's default grid has 50,000): what runs sample it on a grid stays
+/// bounded.
+pub const MAX_NODES: usize = 4_000_000;
+/// Every node lies within this of the flat's centre in x and y, and its depth within this of 0, mm: a
+/// flat is some 100 mm long and a tread 140 mm wide; a run samples the map over its length.
+pub const MAX_EXTENT_MM: f64 = 1000.0;
 /// Grid coordinates of two rows count as the same when they differ by less than this, mm.
 const SAME_X_MM: f64 = 1e-9;
 
 #[derive(Debug, thiserror::Error)]
 pub enum SurfaceReadError {
-    #[error("cannot read surface {}: {source}", .path.display())]
-    Read { path: PathBuf, source: std::io::Error },
-    #[error("surface {} is {size} bytes, more than a depth map can be", .path.display())]
-    TooLarge { path: PathBuf, size: u64 },
+    #[error("surface: {0}")]
+    Read(#[from] crate::files::ReadError),
     #[error("surface {}, line {line}: {message}", .path.display())]
     Line {
         path: PathBuf,
@@ -41,19 +43,7 @@ pub struct SurfaceGrid {
 impl SurfaceGrid {
     /// Reads the depth map at `path`, for a wheel of nominal radius `wheel_radius` (m; the file has none).
     pub fn load(path: &Path, wheel_radius: f64) -> Result<Self, SurfaceReadError> {
-        let read = |source| SurfaceReadError::Read {
-            path: path.to_path_buf(),
-            source,
-        };
-        let size = std::fs::metadata(path).map_err(read)?.len();
-        if size > MAX_SURFACE_BYTES {
-            return Err(SurfaceReadError::TooLarge {
-                path: path.to_path_buf(),
-                size,
-            });
-        }
-        let bytes = std::fs::read(path).map_err(read)?;
-        let text = String::from_utf8_lossy(&bytes);
+        let text = crate::files::read_text_capped(path, crate::files::cap::SURFACE)?;
         Self::parse(&text, path, wheel_radius)
     }
 
@@ -75,7 +65,7 @@ impl SurfaceGrid {
                 format!("header is '{header}', expected {SURFACE_HEADER}"),
             ));
         }
-        let mut grid = GridBuilder::default();
+        let mut grid = GridBuilder::new(MAX_NODES);
         let mut last_line = header_line;
         for (line, text) in lines.filter(|(_, l)| !l.is_empty()) {
             last_line = line;
@@ -101,21 +91,41 @@ fn parse_node(text: &str) -> Result<[f64; 3], String> {
             Ok(v) if v.is_finite() => v,
             _ => return Err(format!("{name} '{field}' is not a finite number")),
         };
+        if value.abs() > MAX_EXTENT_MM {
+            return Err(format!(
+                "{name} {} is beyond ±{MAX_EXTENT_MM} mm, the largest extent of a depth map",
+                crate::contact::Number(*value)
+            ));
+        }
     }
     Ok(node)
 }
 
-#[derive(Default)]
 struct GridBuilder {
     xs: Vec<f64>,
     ys: Vec<f64>,
     depth: Vec<f64>,
     /// Nodes in the row being read.
     in_row: usize,
+    /// Most nodes.
+    limit: usize,
 }
 
 impl GridBuilder {
+    fn new(limit: usize) -> Self {
+        Self {
+            xs: Vec::new(),
+            ys: Vec::new(),
+            depth: Vec::new(),
+            in_row: 0,
+            limit,
+        }
+    }
+
     fn push(&mut self, [x, y, depth]: [f64; 3]) -> Result<(), String> {
+        if self.depth.len() == self.limit {
+            return Err(format!("more than {} nodes, the most a depth map may have", self.limit));
+        }
         let new_row = self.ys.last() != Some(&y);
         if new_row {
             if let Some(&last) = self.ys.last() {
@@ -270,6 +280,19 @@ mod tests {
         assert!(error(&format!("{h}0,0,0\n1,0,0\n0,1,0\n2,1,0\n")).contains("line 5: x_mm 2 where"));
         assert!(error(&format!("{h}0,0,0\n1,0,0\n0,1,0\n1,1,0\n2,1,0\n")).contains("line 6: row y_mm 1 has more"));
         assert!(error(&format!("{h}0,0,0\n")).contains("1 grid point(s) along x"));
+    }
+
+    #[test]
+    fn nodes_beyond_the_cap_are_refused_at_the_first_one_too_many() {
+        // The reader's cap is MAX_NODES; the same rule at a cap of 4.
+        let mut grid = GridBuilder::new(4);
+        for node in [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [1.0, 1.0, 0.0]] {
+            grid.push(node).unwrap();
+        }
+        assert_eq!(
+            grid.push([0.0, 2.0, 0.0]).unwrap_err(),
+            "more than 4 nodes, the most a depth map may have"
+        );
     }
 
     #[test]
