@@ -193,25 +193,27 @@ fn profiles_beyond_a_metre_are_refused_before_their_grid_is_made() {
     // y ±1e300 mm panicked with "capacity overflow".
     let huge = two_column(&[(-1e300, 10.0), (-1.0, 5.0), (0.0, 0.0), (1.0, -0.1), (1e300, -1.0)]);
     let err = parse_columns("w.csv", &huge, &opts).unwrap_err().to_string();
-    assert!(
-        err.starts_with("w.csv, line 1: y = -1e300, z = 10 is y = -1e300 mm"),
-        "{err}"
+    assert_eq!(
+        err,
+        "w.csv, line 1: y = -1e300 mm, z = 10 mm lies beyond ±1000 mm, the largest extent of a profile"
     );
-    assert!(err.contains("within ±1000 mm"), "{err}");
     // A rail ±1e6 mm took 3.7 GB, then aborted.
     let rail = two_column(&[(-1e6, -30.0), (-10.0, -1.0), (0.0, 0.0), (10.0, -1.0), (1e6, -30.0)]);
     let err = parse_columns("r.csv", &rail, &ReadOptions::new(ProfileKind::Rail))
         .unwrap_err()
         .to_string();
-    assert!(err.contains("y = -1e6 mm") && err.contains("±1000 mm"), "{err}");
+    assert!(
+        err.contains("line 1: y = -1e6 mm, z = -30 mm lies beyond ±1000 mm"),
+        "{err}"
+    );
     // SIMPACK with units.len.f = 1e-300: each file unit 1e300 m.
     let prw = "units.len.f = 1e-300\npoint.begin\n-70 10\n-60 20\n0 0\n60 -1\npoint.end\n";
     let err = parse_simpack("w.prw", prw, ProfileKind::Wheel, None)
         .unwrap_err()
         .to_string();
-    assert!(
-        err.starts_with("w.prw, line 3: ") && err.contains("at 1e300 m per file unit"),
-        "{err}"
+    assert_eq!(
+        err,
+        "w.prw, line 3: y = -70, z = 10 in file units of 1e300 m is y = -7e304 mm, z = 1e304 mm, beyond ±1000 mm, the largest extent of a profile (is the unit right?)"
     );
     // The library refuses the same points given directly, naming the first one outside.
     let err = Profile::from_points(

@@ -152,15 +152,24 @@ fn build(name: &str, mut points: Vec<(usize, f64, f64)>, options: &ReadOptions) 
             return Err(FormatError::Line {
                 name: name.to_string(),
                 line: p.0,
-                message: format!(
-                    "y = {}, z = {} is y = {} mm, z = {} mm at {} m per file unit: a profile lies within ±{} mm of its origin (is the unit right?)",
-                    Number(y),
-                    Number(z),
-                    Number(m_to_mm(p.1)),
-                    Number(m_to_mm(p.2)),
-                    Number(options.unit),
-                    m_to_mm(MAX_EXTENT)
-                ),
+                message: if options.unit == crate::units::M_PER_MM {
+                    format!(
+                        "y = {} mm, z = {} mm lies beyond ±{} mm, the largest extent of a profile",
+                        Number(y),
+                        Number(z),
+                        m_to_mm(MAX_EXTENT)
+                    )
+                } else {
+                    format!(
+                        "y = {}, z = {} in file units of {} m is y = {} mm, z = {} mm, beyond ±{} mm, the largest extent of a profile (is the unit right?)",
+                        Number(y),
+                        Number(z),
+                        Number(options.unit),
+                        Number(m_to_mm(p.1)),
+                        Number(m_to_mm(p.2)),
+                        m_to_mm(MAX_EXTENT)
+                    )
+                },
             });
         }
     }
