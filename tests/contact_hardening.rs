@@ -215,7 +215,24 @@ fn profiles_beyond_a_metre_are_refused_before_their_grid_is_made() {
         err,
         "w.prw, line 3: y = -70, z = 10 in file units of 1e300 m is y = -7e304 mm, z = 1e304 mm, beyond ±1000 mm, the largest extent of a profile (is the unit right?)"
     );
-    // The library refuses the same points given directly, naming the first one outside.
+    // The widest track the placement accepts still places a rail within the cap.
+    let wide = TrackOptions {
+        gauge: 2.5,
+        ..TrackOptions::default()
+    };
+    assert!(Track::new(Profile::standard(Standard::Uic60E1), wide).is_ok());
+    // The library refuses such points given directly, naming the first one outside (y up to 2.25 m:
+    // a profile placed on the track sits up to 1.25 m out), or the grid their width needs.
+    let err = Profile::from_points(
+        "p",
+        ProfileKind::Wheel,
+        &[(-3.0, 0.0), (0.0, 0.0), (0.1, 0.0), (0.2, 0.0)],
+    )
+    .unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        "profile 'p': point 0 (counting from 0) at y = -3000 mm, z = 0 mm lies beyond y ±2250 mm, z ±1000 mm"
+    );
     let err = Profile::from_points(
         "p",
         ProfileKind::Wheel,
@@ -223,11 +240,8 @@ fn profiles_beyond_a_metre_are_refused_before_their_grid_is_made() {
     )
     .unwrap_err();
     assert!(
-        matches!(&err, ContactError::BeyondExtent { index: 0, limit_mm, .. } if *limit_mm == 1000.0),
-        "{err}"
-    );
-    assert!(
-        err.to_string().contains("y = -2000 mm, z = 0 mm lies beyond ±1000 mm"),
+        err.to_string()
+            .starts_with("the profile's grid would need 44000 points at a step of 0.05 mm"),
         "{err}"
     );
 }

@@ -72,14 +72,15 @@ pub enum ContactError {
     #[error("profile '{name}' has {found} points, more than the {limit} a profile may have")]
     TooManyPoints { name: String, found: usize, limit: usize },
     #[error(
-        "profile '{name}': point {index} (counting from 0) at y = {y_mm} mm, z = {z_mm} mm lies beyond ±{limit_mm} mm, the largest extent of a profile"
+        "profile '{name}': point {index} (counting from 0) at y = {y_mm} mm, z = {z_mm} mm lies beyond y ±{y_limit_mm} mm, z ±{z_limit_mm} mm"
     )]
     BeyondExtent {
         name: String,
         index: usize,
         y_mm: Number,
         z_mm: Number,
-        limit_mm: f64,
+        y_limit_mm: f64,
+        z_limit_mm: f64,
     },
     #[error("{what} would need {points} points at a step of {step_mm} mm, more than its limit of {limit}")]
     GridTooLarge {

@@ -19,6 +19,10 @@ pub const MAX_POINTS: usize = 100_000;
 /// wide, a rail head 75 mm; beyond a metre a file is in the wrong unit (or not a profile).
 pub const MAX_EXTENT: f64 = 1.0;
 
+/// A profile placed on the track (in a side frame) lies up to this much further out in y, m: half the
+/// widest gauge and back-to-back distance the placement accepts (2.5 m).
+pub const MAX_PLACEMENT: f64 = 1.25;
+
 /// Neighbouring points of a profile lie at least this far apart in y, m: closer, the spline through
 /// them divides by the gap squared (files give y to a micrometre or so).
 pub const MIN_SPACING: f64 = 1e-9;
@@ -78,16 +82,21 @@ impl Profile {
                 limit: MAX_POINTS,
             });
         }
-        // NaN fails the comparison as well.
-        let within = |v: f64| v.abs() <= MAX_EXTENT;
-        if let Some(index) = points.iter().position(|&(y, z)| !(within(y) && within(z))) {
+        // In a profile's own frame within MAX_EXTENT (the file readers check that), placed on the track
+        // up to MAX_PLACEMENT further out; the grid's cap below bounds its width. NaN fails as well.
+        let y_limit = MAX_EXTENT + MAX_PLACEMENT;
+        if let Some(index) = points
+            .iter()
+            .position(|&(y, z)| !(y.abs() <= y_limit && z.abs() <= MAX_EXTENT))
+        {
             let (y, z) = points[index];
             return Err(ContactError::BeyondExtent {
                 name: name.to_string(),
                 index,
                 y_mm: Number(crate::units::m_to_mm(y)),
                 z_mm: Number(crate::units::m_to_mm(z)),
-                limit_mm: crate::units::m_to_mm(MAX_EXTENT),
+                y_limit_mm: crate::units::m_to_mm(y_limit),
+                z_limit_mm: crate::units::m_to_mm(MAX_EXTENT),
             });
         }
         if let Some(i) = points.windows(2).position(|w| w[1].0 <= w[0].0 || w[1].0.is_nan()) {
