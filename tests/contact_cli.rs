@@ -190,9 +190,9 @@ fn a_wheel_file_cut_short_of_its_flange_back_is_placed_by_it_with_a_warning() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success() && !stderr.contains("--flange-back-mm"), "{stderr}");
     let e = failure(&["contact", "--wheel", "S1002", "--flange-back-mm", "500"]);
-    assert!(
-        e.contains("flange back distance = 0.5 is outside its allowed range"),
-        "{e}"
+    assert_eq!(
+        e,
+        "error: --flange-back-mm 500 is outside its range 20 … 200 mm (S1002: 70)\n"
     );
 }
 

@@ -65,6 +65,12 @@ pub fn read_profile_text(path: &std::path::Path) -> std::io::Result<String> {
 impl PairArgs {
     /// The wheelset (nominal radius `radius`, m) and the track.
     pub fn build(&self, radius: f64) -> anyhow::Result<(Wheelset, Track)> {
+        if let Some(f) = self.flange_back_mm {
+            anyhow::ensure!(
+                (20.0..=200.0).contains(&f),
+                "--flange-back-mm {f} is outside its range 20 … 200 mm (S1002: 70)"
+            );
+        }
         let read = read_profile_text;
         let wheel = load(
             &self.wheel,

@@ -28,12 +28,10 @@ pub enum FormatError {
     },
     #[error("{name}: no profile points found")]
     Empty { name: String },
-    #[error("{name}: {source}")]
-    Profile {
-        name: String,
-        #[source]
-        source: ContactError,
-    },
+    // The profile's error is part of this message, not a source of it: printed with its chain, the
+    // message would say it twice.
+    #[error("{name}: {error}")]
+    Profile { name: String, error: ContactError },
 }
 
 /// How a two-column file's numbers map onto this library's conventions.
@@ -67,11 +65,11 @@ impl ReadOptions {
     fn place(&self, profile: Profile) -> Result<Profile, FormatError> {
         match self.flange_back {
             Some(distance) if profile.kind == ProfileKind::Wheel => {
-                // Past the flange (its tip is some 55 mm in) and within a wheel's width.
-                super::check_range("flange back distance", distance, 0.02, 0.2, "0.02 … 0.2 m").map_err(|source| {
+                // Inward of the rolling circle within a wheel's width (some 140 mm).
+                super::check_range("flange back distance", distance, 0.02, 0.2, "0.02 … 0.2 m").map_err(|error| {
                     FormatError::Profile {
                         name: profile.name.clone(),
-                        source,
+                        error,
                     }
                 })?;
                 Ok(profile.with_flange_back(-distance))
@@ -216,9 +214,9 @@ fn build(name: &str, mut points: Vec<(usize, f64, f64)>, options: &ReadOptions) 
         });
     }
     let yz: Vec<(f64, f64)> = points.iter().map(|p| (p.1, p.2)).collect();
-    let profile = Profile::from_points(name, options.kind, &yz).map_err(|source| FormatError::Profile {
+    let profile = Profile::from_points(name, options.kind, &yz).map_err(|error| FormatError::Profile {
         name: name.to_string(),
-        source,
+        error,
     })?;
     options.place(profile)
 }
