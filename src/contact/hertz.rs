@@ -34,6 +34,14 @@ impl Default for Elastic {
 }
 
 impl Elastic {
+    /// The constants from the shear modulus G (Pa) and Poisson's ratio: E = 2G(1 + ν).
+    pub fn from_shear(shear: f64, poisson: f64) -> Self {
+        Self {
+            young: 2.0 * shear * (1.0 + poisson),
+            poisson,
+        }
+    }
+
     /// E* for two bodies of this material.
     pub fn contact_modulus(&self) -> f64 {
         self.young / (2.0 * (1.0 - self.poisson * self.poisson))

@@ -28,6 +28,7 @@
 
 pub mod conicity;
 pub mod format;
+pub mod halfspace;
 pub mod hertz;
 pub mod jump;
 pub mod lateral;

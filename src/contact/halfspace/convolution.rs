@@ -1,0 +1,200 @@
+//! DC-FFT (Liu, Wang & Liu, Wear 243, 2000): the discrete convolution u = C * p of a real field on
+//! nx × ny elements with the influence coefficients, by FFT on the zero-padded 2nx × 2ny domain, so
+//! the cyclic convolution equals the linear one on the original elements.
+//!
+//! Both fields are real and the kernel is even, so the work is halved twice over: two real rows go
+//! through one complex FFT (split by Hermitian symmetry), only the nx + 1 non-negative x frequencies
+//! are transformed along y, and only the ny rows that carry data are transformed along x. The plans,
+//! the kernel's spectrum and the buffers are made once.
+
+use rustfft::num_complex::Complex;
+use rustfft::{Fft, FftPlanner};
+use std::sync::Arc;
+
+pub(crate) struct Convolver {
+    nx: usize,
+    ny: usize,
+    /// Padded lengths 2nx, 2ny.
+    px: usize,
+    py: usize,
+    row_forward: Arc<dyn Fft<f64>>,
+    row_inverse: Arc<dyn Fft<f64>>,
+    column_forward: Arc<dyn Fft<f64>>,
+    column_inverse: Arc<dyn Fft<f64>>,
+    /// The kernel's spectrum (real: the padded kernel is even), scaled by 1/(px·py), column-major
+    /// over the nx + 1 kept x frequencies: index k·py + m.
+    kernel: Vec<f64>,
+    /// Working spectrum, same layout.
+    spectrum: Vec<Complex<f64>>,
+    row: Vec<Complex<f64>>,
+    scratch: Vec<Complex<f64>>,
+}
+
+impl Convolver {
+    /// `coefficient(di, dj)`: the influence of an element on one offset by (di, dj) elements.
+    pub(crate) fn new(nx: usize, ny: usize, coefficient: impl Fn(i64, i64) -> f64) -> Convolver {
+        let (px, py) = (2 * nx, 2 * ny);
+        let mut planner = FftPlanner::<f64>::new();
+        let row_forward = planner.plan_fft_forward(px);
+        let row_inverse = planner.plan_fft_inverse(px);
+        let column_forward = planner.plan_fft_forward(py);
+        let column_inverse = planner.plan_fft_inverse(py);
+        let scratch_len = [&row_forward, &row_inverse, &column_forward, &column_inverse]
+            .iter()
+            .map(|f| f.get_inplace_scratch_len())
+            .max()
+            .unwrap_or(0);
+        let mut conv = Convolver {
+            nx,
+            ny,
+            px,
+            py,
+            row_forward,
+            row_inverse,
+            column_forward,
+            column_inverse,
+            kernel: vec![0.0; (nx + 1) * py],
+            spectrum: vec![Complex::new(0.0, 0.0); (nx + 1) * py],
+            row: vec![Complex::new(0.0, 0.0); px],
+            scratch: vec![Complex::new(0.0, 0.0); scratch_len],
+        };
+        // The kernel wrapped onto the padded domain: offset d at index d mod 2n; the offsets ±n are
+        // never used by the original elements and stay 0.
+        let mut padded = vec![0.0; px * py];
+        let wrap = |d: usize, n: usize| -> Option<i64> {
+            match d {
+                d if d < n => Some(d as i64),
+                d if d > n => Some(d as i64 - 2 * n as i64),
+                _ => None,
+            }
+        };
+        for m in 0..py {
+            for k in 0..px {
+                if let (Some(di), Some(dj)) = (wrap(k, nx), wrap(m, ny)) {
+                    padded[m * px + k] = coefficient(di, dj);
+                }
+            }
+        }
+        conv.forward(&padded, px, py);
+        let scale = 1.0 / (px * py) as f64;
+        for (k, s) in conv.kernel.iter_mut().zip(&conv.spectrum) {
+            *k = s.re * scale;
+        }
+        conv
+    }
+
+    /// (2nx, 2ny): the size of each FFT pass.
+    pub(crate) fn fft_size(&self) -> (usize, usize) {
+        (self.px, self.py)
+    }
+
+    /// out = C * field, both nx × ny in grid order.
+    pub(crate) fn apply(&mut self, field: &[f64], out: &mut [f64]) {
+        self.forward(field, self.nx, self.ny);
+        for (s, k) in self.spectrum.iter_mut().zip(&self.kernel) {
+            *s *= *k;
+        }
+        self.inverse(out);
+    }
+
+    /// The half spectrum (x frequencies 0..=nx, all y frequencies) of a real field of `rows` rows of
+    /// `width` values (row-major), zero-padded to px × py.
+    fn forward(&mut self, field: &[f64], width: usize, rows: usize) {
+        let (px, py, nx) = (self.px, self.py, self.nx);
+        for j in (0..rows).step_by(2) {
+            let second = j + 1 < rows;
+            let a = &field[j * width..(j + 1) * width];
+            for (i, z) in self.row.iter_mut().enumerate() {
+                let re = if i < width { a[i] } else { 0.0 };
+                let im = if second && i < width {
+                    field[(j + 1) * width + i]
+                } else {
+                    0.0
+                };
+                *z = Complex::new(re, im);
+            }
+            self.row_forward.process_with_scratch(&mut self.row, &mut self.scratch);
+            for k in 0..=nx {
+                let zk = self.row[k];
+                let zn = self.row[(px - k) % px].conj();
+                // Rows a (real part) and b (imaginary part): A = (Z_k + conj Z_−k)/2,
+                // B = (Z_k − conj Z_−k)/(2i).
+                self.spectrum[k * py + j] = 0.5 * (zk + zn);
+                if second {
+                    let d = zk - zn;
+                    self.spectrum[k * py + j + 1] = Complex::new(0.5 * d.im, -0.5 * d.re);
+                }
+            }
+        }
+        for k in 0..=nx {
+            self.spectrum[k * py + rows..(k + 1) * py].fill(Complex::new(0.0, 0.0));
+        }
+        self.column_forward
+            .process_with_scratch(&mut self.spectrum, &mut self.scratch);
+    }
+
+    /// The first ny rows (nx values each) of the real field whose half spectrum is in `spectrum`.
+    fn inverse(&mut self, out: &mut [f64]) {
+        let (px, py, nx, ny) = (self.px, self.py, self.nx, self.ny);
+        self.column_inverse
+            .process_with_scratch(&mut self.spectrum, &mut self.scratch);
+        for j in (0..ny).step_by(2) {
+            let second = j + 1 < ny;
+            // Each real row's x spectrum is Hermitian: the bins above nx are conjugates.
+            for k in 0..px {
+                let (kk, conj) = if k <= nx { (k, false) } else { (px - k, true) };
+                let mut a = self.spectrum[kk * py + j];
+                let mut b = if second {
+                    self.spectrum[kk * py + j + 1]
+                } else {
+                    Complex::new(0.0, 0.0)
+                };
+                if conj {
+                    a = a.conj();
+                    b = b.conj();
+                }
+                // a + i·b
+                self.row[k] = Complex::new(a.re - b.im, a.im + b.re);
+            }
+            self.row_inverse.process_with_scratch(&mut self.row, &mut self.scratch);
+            for i in 0..nx {
+                out[j * nx + i] = self.row[i].re;
+                if second {
+                    out[(j + 1) * nx + i] = self.row[i].im;
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn equals_the_direct_sum_for_odd_and_even_sizes() {
+        // An arbitrary uneven kernel (even in both offsets, as the influence coefficients are).
+        let kernel = |di: i64, dj: i64| 1.0 / (1.0 + (di * di) as f64 + 0.7 * (dj * dj) as f64).sqrt();
+        for (nx, ny) in [(5, 4), (4, 7), (1, 3), (6, 1)] {
+            let mut conv = Convolver::new(nx, ny, kernel);
+            let field: Vec<f64> = (0..nx * ny).map(|n| ((n * 37 % 11) as f64) - 3.0).collect();
+            let mut out = vec![0.0; nx * ny];
+            conv.apply(&field, &mut out);
+            for j in 0..ny {
+                for i in 0..nx {
+                    let mut direct = 0.0;
+                    for jj in 0..ny {
+                        for ii in 0..nx {
+                            direct += kernel(i as i64 - ii as i64, j as i64 - jj as i64) * field[jj * nx + ii];
+                        }
+                    }
+                    let got = out[j * nx + i];
+                    assert!(
+                        (got - direct).abs() < 1e-12 * (1.0 + direct.abs()),
+                        "{nx}x{ny} ({i},{j}): {got} {direct}"
+                    );
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,395 @@
+//! Polonsky & Keer's conjugate-gradient solution of the normal contact problem on a grid, under a
+//! prescribed load or a prescribed approach (the problem and the criterion: the module's doc).
+
+use super::convolution::Convolver;
+use super::patch::measure;
+use super::{Elastic, Grid, HalfSpaceError, influence};
+
+/// What is prescribed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Control {
+    /// Total normal force, N, > 0.
+    Load(f64),
+    /// Rigid approach δ, m, measured from h = 0.
+    Approach(f64),
+}
+
+/// When a solve stops.
+#[derive(Debug, Clone)]
+pub struct SolveOptions {
+    /// Relative gap residual to reach (the module doc defines it).
+    pub tolerance: f64,
+    /// Conjugate-gradient steps allowed before [`HalfSpaceError::NotConverged`].
+    pub max_iterations: usize,
+}
+
+impl Default for SolveOptions {
+    /// 1e-8: forces and pressures then agree with a 100× tighter solve to about 1e-7, far inside the
+    /// discretisation error of any element size that resolves a patch.
+    fn default() -> Self {
+        Self {
+            tolerance: 1e-8,
+            max_iterations: 2000,
+        }
+    }
+}
+
+/// One solution of the contact problem.
+#[derive(Debug, Clone)]
+pub struct Solution {
+    /// Pa, per element, grid order.
+    pub pressure: Vec<f64>,
+    /// N (Σ p·element area).
+    pub force: f64,
+    /// δ, m: the rigid approach measured from h = 0.
+    pub approach: f64,
+    /// Pa.
+    pub max_pressure: f64,
+    /// m: extent along x of the loaded elements, first to last loaded column, whole elements.
+    pub patch_length: f64,
+    /// m: the same along y.
+    pub patch_width: f64,
+    /// m²: loaded elements × element area.
+    pub area: f64,
+    /// 4-connected groups of loaded elements.
+    pub patches: usize,
+    /// Force-weighted centre (x, y), m; with no load, the centre of the element of smallest gap.
+    pub centroid: (f64, f64),
+    /// Conjugate-gradient steps taken (each is two convolutions).
+    pub iterations: usize,
+}
+
+/// The solver for one grid and material: it owns the FFT of the influence coefficients and its
+/// scratch buffers, so repeated solves (a roll over positions, a table) allocate nothing new but
+/// their solutions.
+pub struct Solver {
+    grid: Grid,
+    convolver: Convolver,
+    p: Vec<f64>,
+    u: Vec<f64>,
+    g: Vec<f64>,
+    t: Vec<f64>,
+    r: Vec<f64>,
+    seen: Vec<bool>,
+    stack: Vec<usize>,
+}
+
+impl Solver {
+    /// Plans the FFTs and transforms the influence coefficients of `grid` for two bodies of
+    /// `elastic` (E finite > 0, −1 < ν < 0.5).
+    pub fn new(grid: Grid, elastic: &Elastic) -> Result<Solver, HalfSpaceError> {
+        let grid = Grid::new(grid.x0, grid.y0, grid.dx, grid.dy, grid.nx, grid.ny)?;
+        if !(elastic.young.is_finite() && elastic.young > 0.0) {
+            return Err(HalfSpaceError::OutOfRange {
+                parameter: "Young's modulus",
+                value: elastic.young,
+                allowed: "finite and > 0 Pa",
+            });
+        }
+        if !(elastic.poisson > -1.0 && elastic.poisson < 0.5) {
+            return Err(HalfSpaceError::OutOfRange {
+                parameter: "Poisson's ratio",
+                value: elastic.poisson,
+                allowed: "−1 < ν < 0.5",
+            });
+        }
+        let modulus = elastic.contact_modulus();
+        let (dx, dy) = (grid.dx, grid.dy);
+        let convolver = Convolver::new(grid.nx, grid.ny, |di, dj| {
+            influence::coefficient(di, dj, dx, dy, modulus)
+        });
+        let n = grid.len();
+        Ok(Solver {
+            grid,
+            convolver,
+            p: vec![0.0; n],
+            u: vec![0.0; n],
+            g: vec![0.0; n],
+            t: vec![0.0; n],
+            r: vec![0.0; n],
+            seen: vec![false; n],
+            stack: Vec::with_capacity(n),
+        })
+    }
+
+    pub fn grid(&self) -> &Grid {
+        &self.grid
+    }
+
+    /// The padded FFT size (2nx, 2ny) each convolution transforms.
+    pub fn fft_size(&self) -> (usize, usize) {
+        self.convolver.fft_size()
+    }
+
+    /// u = C * p, the combined normal displacement of both surfaces, m (for checks and pictures).
+    /// `pressure` has the grid's length (Pa, grid order); a shorter one is padded with zeros.
+    pub fn displacement(&mut self, pressure: &[f64]) -> Vec<f64> {
+        let n = self.grid.len();
+        self.p.fill(0.0);
+        let m = pressure.len().min(n);
+        self.p[..m].copy_from_slice(&pressure[..m]);
+        let mut out = vec![0.0; n];
+        self.convolver.apply(&self.p, &mut out);
+        out
+    }
+
+    /// `gap`: the undeformed gap h of every element, m (grid order; f64::INFINITY = never in contact).
+    /// The problem: p ≥ 0, u − (δ − h) = 0 where p > 0, u ≥ δ − h where p = 0 (u = C * p, both bodies).
+    /// `warm`: a pressure field to start from (e.g. the previous position's), same length; under load
+    /// control it is scaled to the load.
+    pub fn solve(
+        &mut self,
+        gap: &[f64],
+        control: Control,
+        warm: Option<&[f64]>,
+        options: &SolveOptions,
+    ) -> Result<Solution, HalfSpaceError> {
+        let n = self.grid.len();
+        check_inputs(n, gap, warm, options)?;
+        let min_gap = gap.iter().copied().fold(f64::INFINITY, f64::min);
+        let load = match control {
+            Control::Load(w) => {
+                if !(w.is_finite() && w > 0.0) {
+                    return Err(HalfSpaceError::BadLoad { value: w });
+                }
+                if min_gap == f64::INFINITY {
+                    return Err(HalfSpaceError::NothingToTouch);
+                }
+                Some(w)
+            }
+            Control::Approach(d) => {
+                if !d.is_finite() {
+                    return Err(HalfSpaceError::BadApproach { value: d });
+                }
+                if d <= min_gap {
+                    return Ok(self.untouched(gap, d));
+                }
+                None
+            }
+        };
+        let area = self.grid.element_area();
+
+        // Starting pressure: the warm field where it can touch, else a cold guess.
+        self.p.fill(0.0);
+        if let Some(w) = warm {
+            for ((p, &w), &h) in self.p.iter_mut().zip(w).zip(gap) {
+                if h.is_finite() {
+                    *p = w;
+                }
+            }
+        }
+        if self.p.iter().all(|&p| p == 0.0) {
+            match control {
+                // Polonsky & Keer's start: uniform on every element that can touch.
+                Control::Load(_) => {
+                    for (p, &h) in self.p.iter_mut().zip(gap) {
+                        *p = if h.is_finite() { 1.0 } else { 0.0 };
+                    }
+                }
+                // The rigid overlap, scaled to the displacement it makes (least squares).
+                Control::Approach(d) => {
+                    for (p, &h) in self.p.iter_mut().zip(gap) {
+                        *p = (d - h).max(0.0);
+                    }
+                    self.convolver.apply(&self.p, &mut self.u);
+                    let (mut num, mut den) = (0.0, 0.0);
+                    for (&p, &u) in self.p.iter().zip(&self.u) {
+                        if p > 0.0 {
+                            num += p * u;
+                            den += u * u;
+                        }
+                    }
+                    let s = num / den;
+                    self.p.iter_mut().for_each(|p| *p *= s);
+                }
+            }
+        }
+        if let Some(w) = load {
+            let total: f64 = self.p.iter().sum::<f64>() * area;
+            self.p.iter_mut().for_each(|p| *p *= w / total);
+        }
+
+        let mut conjugate = false;
+        let mut g_old = 1.0;
+        self.t.fill(0.0);
+        let mut residual = f64::INFINITY;
+        let mut taken = 0;
+        for iteration in 0..=options.max_iterations {
+            taken = iteration;
+            self.convolver.apply(&self.p, &mut self.u);
+            let delta = match control {
+                Control::Load(_) => {
+                    let (mut sum, mut count) = (0.0, 0usize);
+                    for ((&p, &u), &h) in self.p.iter().zip(&self.u).zip(gap) {
+                        if p > 0.0 {
+                            sum += u + h;
+                            count += 1;
+                        }
+                    }
+                    sum / count as f64
+                }
+                Control::Approach(d) => d,
+            };
+            let (mut in_contact, mut violation, mut overlap) = (0.0, 0.0, 0.0);
+            for i in 0..n {
+                let h = gap[i];
+                if !h.is_finite() {
+                    self.g[i] = f64::INFINITY;
+                    continue;
+                }
+                let g = self.u[i] + h - delta;
+                self.g[i] = g;
+                if self.p[i] > 0.0 {
+                    in_contact += g * g;
+                } else if g < 0.0 {
+                    violation += g * g;
+                }
+                if h < delta {
+                    overlap += (delta - h) * (delta - h);
+                }
+            }
+            residual = ((in_contact + violation) / overlap).sqrt();
+            if residual <= options.tolerance {
+                return Ok(self.solution(gap, delta, iteration));
+            }
+            if iteration == options.max_iterations || !residual.is_finite() {
+                break;
+            }
+
+            // Conjugate direction on the loaded elements.
+            let ratio = if conjugate && g_old > 0.0 {
+                in_contact / g_old
+            } else {
+                0.0
+            };
+            g_old = in_contact;
+            for i in 0..n {
+                self.t[i] = if self.p[i] > 0.0 {
+                    self.g[i] + ratio * self.t[i]
+                } else {
+                    0.0
+                };
+            }
+            self.convolver.apply(&self.t, &mut self.r);
+            if load.is_some() {
+                let (mut sum, mut count) = (0.0, 0usize);
+                for (&p, &r) in self.p.iter().zip(&self.r) {
+                    if p > 0.0 {
+                        sum += r;
+                        count += 1;
+                    }
+                }
+                let mean = sum / count as f64;
+                self.r.iter_mut().for_each(|r| *r -= mean);
+            }
+            let (mut num, mut den) = (0.0, 0.0);
+            for i in 0..n {
+                if self.p[i] > 0.0 {
+                    num += self.g[i] * self.t[i];
+                    den += self.r[i] * self.t[i];
+                }
+            }
+            if !(den > 0.0) {
+                break;
+            }
+            let tau = num / den;
+            for (p, &t) in self.p.iter_mut().zip(&self.t) {
+                if *p > 0.0 {
+                    *p = (*p - tau * t).max(0.0);
+                }
+            }
+            // Unloaded elements that overlap enter with a steepest-descent step, and the conjugacy
+            // restarts.
+            conjugate = true;
+            for (p, &g) in self.p.iter_mut().zip(&self.g) {
+                if *p == 0.0 && g < 0.0 {
+                    *p = -tau * g;
+                    conjugate = false;
+                }
+            }
+            if let Some(w) = load {
+                let total: f64 = self.p.iter().sum::<f64>() * area;
+                if !(total > 0.0) {
+                    break;
+                }
+                self.p.iter_mut().for_each(|p| *p *= w / total);
+            }
+        }
+        Err(HalfSpaceError::NotConverged {
+            iterations: taken,
+            residual,
+            tolerance: options.tolerance,
+        })
+    }
+
+    fn solution(&mut self, gap: &[f64], approach: f64, iterations: usize) -> Solution {
+        let m = measure(&self.grid, &self.p, &mut self.seen, &mut self.stack);
+        Solution {
+            pressure: self.p.clone(),
+            force: m.force,
+            approach,
+            max_pressure: m.max_pressure,
+            patch_length: m.length,
+            patch_width: m.width,
+            area: m.area,
+            patches: m.patches,
+            centroid: m.centroid.unwrap_or_else(|| self.closest(gap)),
+            iterations,
+        }
+    }
+
+    /// The zero solution of an approach that touches nothing.
+    fn untouched(&mut self, gap: &[f64], approach: f64) -> Solution {
+        self.p.fill(0.0);
+        self.solution(gap, approach, 0)
+    }
+
+    /// Centre of the element of smallest gap.
+    fn closest(&self, gap: &[f64]) -> (f64, f64) {
+        let (mut best, mut index) = (f64::INFINITY, 0);
+        for (k, &h) in gap.iter().enumerate() {
+            if h < best {
+                best = h;
+                index = k;
+            }
+        }
+        (self.grid.x(index % self.grid.nx), self.grid.y(index / self.grid.nx))
+    }
+}
+
+fn check_inputs(n: usize, gap: &[f64], warm: Option<&[f64]>, options: &SolveOptions) -> Result<(), HalfSpaceError> {
+    if gap.len() != n {
+        return Err(HalfSpaceError::Length {
+            what: "gap",
+            found: gap.len(),
+            expected: n,
+        });
+    }
+    if let Some((index, &value)) = gap
+        .iter()
+        .enumerate()
+        .find(|(_, h)| h.is_nan() || **h == f64::NEG_INFINITY)
+    {
+        return Err(HalfSpaceError::BadGap { index, value });
+    }
+    if let Some(w) = warm {
+        if w.len() != n {
+            return Err(HalfSpaceError::Length {
+                what: "starting pressure",
+                found: w.len(),
+                expected: n,
+            });
+        }
+        if let Some((index, &value)) = w.iter().enumerate().find(|(_, p)| !(p.is_finite() && **p >= 0.0)) {
+            return Err(HalfSpaceError::BadWarmStart { index, value });
+        }
+    }
+    if !(options.tolerance.is_finite() && options.tolerance > 0.0) {
+        return Err(HalfSpaceError::OutOfRange {
+            parameter: "solver tolerance",
+            value: options.tolerance,
+            allowed: "finite and > 0",
+        });
+    }
+    Ok(())
+}
