@@ -236,6 +236,45 @@ fn a_flat_splits_the_patch_in_two() {
     assert_eq!(s.pressure[g.ny / 2 * g.nx + g.nx / 2], 0.0);
 }
 
+/// The largest pressure difference, as a fraction of the first field's peak.
+fn pressure_difference(a: &[f64], b: &[f64]) -> f64 {
+    let peak = a.iter().copied().fold(0.0, f64::max);
+    a.iter().zip(b).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max) / peak
+}
+
+#[test]
+fn default_tolerance_is_as_accurate_as_documented() {
+    // SolveOptions' default against a solve to 1e-11: force or approach within 1e-6 (to 2e-6 here),
+    // pressures within 1e-4 of the peak (to 2e-4).
+    let g = grid(16e-3, 7.2e-3, 0.4e-3);
+    let mut solver = Solver::new(g, &steel()).unwrap();
+    let tight = SolveOptions {
+        tolerance: 1e-11,
+        max_iterations: 5000,
+    };
+    let options = SolveOptions::default();
+    for gap in [g.sample(crossed_cylinders), g.sample(flat_gap)] {
+        let exact = solver.solve(&gap, Control::Load(80e3), None, &tight).unwrap();
+        let by_load = solver.solve(&gap, Control::Load(80e3), None, &options).unwrap();
+        let control = Control::Approach(exact.approach);
+        let exact_by_approach = solver.solve(&gap, control, None, &tight).unwrap();
+        let by_approach = solver.solve(&gap, control, None, &options).unwrap();
+        println!(
+            "default tolerance: approach {:.1e}, pressure {:.1e} ({} iterations) | force {:.1e}, pressure {:.1e} ({} iterations)",
+            rel(by_load.approach, exact.approach),
+            pressure_difference(&exact.pressure, &by_load.pressure),
+            by_load.iterations,
+            rel(by_approach.force, exact_by_approach.force),
+            pressure_difference(&exact_by_approach.pressure, &by_approach.pressure),
+            by_approach.iterations
+        );
+        assert!(rel(by_load.approach, exact.approach) < 2e-6);
+        assert!(pressure_difference(&exact.pressure, &by_load.pressure) < 2e-4);
+        assert!(rel(by_approach.force, exact_by_approach.force) < 2e-6);
+        assert!(pressure_difference(&exact_by_approach.pressure, &by_approach.pressure) < 2e-4);
+    }
+}
+
 #[test]
 fn load_and_approach_control_agree() {
     let g = grid(16e-3, 7.2e-3, 0.4e-3);
@@ -246,52 +285,51 @@ fn load_and_approach_control_agree() {
         let by_approach = solver
             .solve(&gap, Control::Approach(by_load.approach), None, &options)
             .unwrap();
-        let peak = by_load.max_pressure;
-        let worst = by_load
-            .pressure
-            .iter()
-            .zip(&by_approach.pressure)
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0, f64::max);
-        // Both solves stop at a gap residual of 1e-8; the pressures then agree to ~1e-6 of the peak.
-        assert!(worst < 1e-5 * peak, "{worst} of {peak}");
-        assert!(rel(by_approach.force, 80e3) < 1e-6, "{}", by_approach.force);
+        // Each is within 2e-4 of the converged pressures and 2e-6 of its force or approach (the test
+        // above); the force's sensitivity to δ is 1.5 F/δ, so the force within 1.5·2e-6 + 2e-6.
+        assert!(pressure_difference(&by_load.pressure, &by_approach.pressure) < 4e-4);
+        assert!(rel(by_approach.force, 80e3) < 5e-6, "{}", by_approach.force);
         assert_eq!(by_load.patches, by_approach.patches);
     }
 }
 
 #[test]
 fn warm_start_gives_the_cold_answer_in_fewer_iterations() {
+    // Over the flat: the gap moved by a quarter element along x (a time step of the dynamics at
+    // speed moves the wheel by about that much).
     let g = grid(16e-3, 7.2e-3, 0.4e-3);
     let mut solver = Solver::new(g, &steel()).unwrap();
     let options = SolveOptions::default();
     for control in [Control::Load(100e3), Control::Approach(0.1e-3)] {
-        // Over the flat: the gap moved by one element along x between two positions.
         let here = g.sample(|x, y| flat_gap(x - 4e-3, y));
-        let next = g.sample(|x, y| flat_gap(x - 4e-3 - g.dx, y));
+        let next = g.sample(|x, y| flat_gap(x - 4e-3 - 0.25 * g.dx, y));
         let previous = solver.solve(&here, control, None, &options).unwrap();
         let cold = solver.solve(&next, control, None, &options).unwrap();
         let warm = solver
             .solve(&next, control, Some(&previous.pressure), &options)
             .unwrap();
-        let worst = cold
-            .pressure
-            .iter()
-            .zip(&warm.pressure)
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0, f64::max);
         println!(
             "{control:?}: cold {} iterations, warm {}",
             cold.iterations, warm.iterations
         );
-        // The same tolerance as load against approach control above.
-        assert!(worst < 1e-5 * cold.max_pressure, "{worst}");
-        assert!(
-            warm.iterations < cold.iterations,
-            "{} {}",
-            warm.iterations,
-            cold.iterations
-        );
+        // Both within 2e-4 of the converged pressures (the default tolerance's accuracy).
+        assert!(pressure_difference(&cold.pressure, &warm.pressure) < 4e-4);
+        // Under load control the warm start saves a quarter of the steps (25 → 19 measured); under
+        // approach control the cold start (the rigid overlap, scaled) is already as close (13, 13).
+        match control {
+            Control::Load(_) => assert!(
+                warm.iterations < cold.iterations,
+                "{} {}",
+                warm.iterations,
+                cold.iterations
+            ),
+            Control::Approach(_) => assert!(
+                warm.iterations <= cold.iterations,
+                "{} {}",
+                warm.iterations,
+                cold.iterations
+            ),
+        }
     }
 }
 

@@ -24,10 +24,15 @@ pub(crate) struct Convolver {
     /// The kernel's spectrum (real: the padded kernel is even), scaled by 1/(px·py), column-major
     /// over the nx + 1 kept x frequencies: index k·py + m.
     kernel: Vec<f64>,
+    /// The kernel itself, (2nx − 1) × (2ny − 1), offset (di, dj) at (di + nx − 1) + (dj + ny − 1)·(2nx − 1),
+    /// for the direct update of a few changed elements.
+    direct: Vec<f64>,
     /// Working spectrum, same layout.
     spectrum: Vec<Complex<f64>>,
     row: Vec<Complex<f64>>,
     scratch: Vec<Complex<f64>>,
+    /// Convolutions done since the count was last reset.
+    pub(crate) count: usize,
 }
 
 impl Convolver {
@@ -54,9 +59,11 @@ impl Convolver {
             column_forward,
             column_inverse,
             kernel: vec![0.0; (nx + 1) * py],
+            direct: Vec::with_capacity((px - 1) * (py - 1)),
             spectrum: vec![Complex::new(0.0, 0.0); (nx + 1) * py],
             row: vec![Complex::new(0.0, 0.0); px],
             scratch: vec![Complex::new(0.0, 0.0); scratch_len],
+            count: 0,
         };
         // The kernel wrapped onto the padded domain: offset d at index d mod 2n; the offsets ±n are
         // never used by the original elements and stay 0.
@@ -75,6 +82,11 @@ impl Convolver {
                 }
             }
         }
+        for dj in -(ny as i64 - 1)..ny as i64 {
+            for di in -(nx as i64 - 1)..nx as i64 {
+                conv.direct.push(coefficient(di, dj));
+            }
+        }
         conv.forward(&padded, px, py);
         let scale = 1.0 / (px * py) as f64;
         for (k, s) in conv.kernel.iter_mut().zip(&conv.spectrum) {
@@ -90,11 +102,26 @@ impl Convolver {
 
     /// out = C * field, both nx × ny in grid order.
     pub(crate) fn apply(&mut self, field: &[f64], out: &mut [f64]) {
+        self.count += 1;
         self.forward(field, self.nx, self.ny);
         for (s, k) in self.spectrum.iter_mut().zip(&self.kernel) {
             *s *= *k;
         }
         self.inverse(out);
+    }
+
+    /// out += value · (the column of C of element `index`): the displacement of one element's pressure,
+    /// nx·ny operations (cheaper than a convolution for a few elements).
+    pub(crate) fn add_element(&self, out: &mut [f64], index: usize, value: f64) {
+        let (nx, ny) = (self.nx, self.ny);
+        let (i0, j0) = (index % nx, index / nx);
+        let width = 2 * nx - 1;
+        for (j, row) in out.chunks_exact_mut(nx).enumerate() {
+            let start = (j + ny - 1 - j0) * width + nx - 1 - i0;
+            for (o, k) in row.iter_mut().zip(&self.direct[start..start + nx]) {
+                *o += value * k;
+            }
+        }
     }
 
     /// The half spectrum (x frequencies 0..=nx, all y frequencies) of a real field of `rows` rows of
@@ -194,6 +221,14 @@ mod tests {
                         "{nx}x{ny} ({i},{j}): {got} {direct}"
                     );
                 }
+            }
+            // The element-wise update adds up to the same sum.
+            let mut sum = vec![0.0; nx * ny];
+            for (k, &f) in field.iter().enumerate() {
+                conv.add_element(&mut sum, k, f);
+            }
+            for (a, b) in sum.iter().zip(&out) {
+                assert!((a - b).abs() < 1e-12 * (1.0 + b.abs()), "{nx}x{ny}: {a} {b}");
             }
         }
     }

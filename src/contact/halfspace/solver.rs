@@ -24,11 +24,12 @@ pub struct SolveOptions {
 }
 
 impl Default for SolveOptions {
-    /// 1e-8: forces and pressures then agree with a 100× tighter solve to about 1e-7, far inside the
-    /// discretisation error of any element size that resolves a patch.
+    /// 1e-6: the force or approach then agrees with a fully converged solve to about 1e-6 and the
+    /// pressures to 1e-4 of the peak (tests/halfspace.rs), far inside the discretisation error of
+    /// any element size that resolves a patch (0.03 % for Hertz at 0.4 mm).
     fn default() -> Self {
         Self {
-            tolerance: 1e-8,
+            tolerance: 1e-6,
             max_iterations: 2000,
         }
     }
@@ -72,7 +73,16 @@ pub struct Solver {
     r: Vec<f64>,
     seen: Vec<bool>,
     stack: Vec<usize>,
+    /// Elements clipped or entered in a step, with their pressure change (for the update of u).
+    changed: Vec<(usize, f64)>,
 }
+
+/// Above this many changed elements in a step, u is recomputed by convolution instead of being
+/// updated element by element (each update costs nx·ny operations, a convolution a few dozen times
+/// as much on the grids of a wheel-rail patch).
+const SPARSE_UPDATES: usize = 32;
+/// Steps between full recomputations of u, so round-off in the carried u cannot build up.
+const REFRESH: usize = 25;
 
 impl Solver {
     /// Plans the FFTs and transforms the influence coefficients of `grid` for two bodies of
@@ -109,6 +119,7 @@ impl Solver {
             r: vec![0.0; n],
             seen: vec![false; n],
             stack: Vec::with_capacity(n),
+            changed: Vec::with_capacity(n),
         })
     }
 
@@ -119,6 +130,11 @@ impl Solver {
     /// The padded FFT size (2nx, 2ny) each convolution transforms.
     pub fn fft_size(&self) -> (usize, usize) {
         self.convolver.fft_size()
+    }
+
+    /// The convolutions (FFT pairs of [`Self::fft_size`]) the last solve did: its work.
+    pub fn last_convolutions(&self) -> usize {
+        self.convolver.count
     }
 
     /// u = C * p, the combined normal displacement of both surfaces, m (for checks and pictures).
@@ -145,6 +161,7 @@ impl Solver {
         options: &SolveOptions,
     ) -> Result<Solution, HalfSpaceError> {
         let n = self.grid.len();
+        self.convolver.count = 0;
         check_inputs(n, gap, warm, options)?;
         let min_gap = gap.iter().copied().fold(f64::INFINITY, f64::min);
         let load = match control {
@@ -213,10 +230,35 @@ impl Solver {
         let mut g_old = 1.0;
         self.t.fill(0.0);
         let mut residual = f64::INFINITY;
+        // u is carried from step to step (u − τ·C t plus the few elements clipped or entered),
+        // recomputed by a full convolution when many change, every REFRESH steps, and before the
+        // answer is accepted.
+        let mut fresh = false;
+        let mut since_fresh = 0;
         let mut taken = 0;
         for iteration in 0..=options.max_iterations {
             taken = iteration;
-            self.convolver.apply(&self.p, &mut self.u);
+            if !fresh {
+                self.convolver.apply(&self.p, &mut self.u);
+                fresh = true;
+                since_fresh = 0;
+            }
+            // Under approach control, first the energy-minimising multiple of p (a line search along
+            // p itself: the load level, the mode the conjugate gradient finds slowest).
+            if let Control::Approach(d) = control {
+                let (mut num, mut den) = (0.0, 0.0);
+                for ((&p, &u), &h) in self.p.iter().zip(&self.u).zip(gap) {
+                    if p > 0.0 {
+                        num += (d - h) * p;
+                        den += u * p;
+                    }
+                }
+                let s = num / den;
+                if s.is_finite() && s > 0.0 {
+                    self.p.iter_mut().for_each(|p| *p *= s);
+                    self.u.iter_mut().for_each(|u| *u *= s);
+                }
+            }
             let delta = match control {
                 Control::Load(_) => {
                     let (mut sum, mut count) = (0.0, 0usize);
@@ -250,7 +292,12 @@ impl Solver {
             }
             residual = ((in_contact + violation) / overlap).sqrt();
             if residual <= options.tolerance {
-                return Ok(self.solution(gap, delta, iteration));
+                if since_fresh == 0 {
+                    return Ok(self.solution(gap, delta, iteration));
+                }
+                // Check against an exact u before accepting.
+                fresh = false;
+                continue;
             }
             if iteration == options.max_iterations || !residual.is_finite() {
                 break;
@@ -271,7 +318,8 @@ impl Solver {
                 };
             }
             self.convolver.apply(&self.t, &mut self.r);
-            if load.is_some() {
+            // Under load control the step keeps the load: r less its mean over the loaded elements.
+            let mean = if load.is_some() {
                 let (mut sum, mut count) = (0.0, 0usize);
                 for (&p, &r) in self.p.iter().zip(&self.r) {
                     if p > 0.0 {
@@ -279,40 +327,57 @@ impl Solver {
                         count += 1;
                     }
                 }
-                let mean = sum / count as f64;
-                self.r.iter_mut().for_each(|r| *r -= mean);
-            }
+                sum / count as f64
+            } else {
+                0.0
+            };
             let (mut num, mut den) = (0.0, 0.0);
             for i in 0..n {
                 if self.p[i] > 0.0 {
                     num += self.g[i] * self.t[i];
-                    den += self.r[i] * self.t[i];
+                    den += (self.r[i] - mean) * self.t[i];
                 }
             }
             if !(den > 0.0) {
                 break;
             }
             let tau = num / den;
-            for (p, &t) in self.p.iter_mut().zip(&self.t) {
-                if *p > 0.0 {
-                    *p = (*p - tau * t).max(0.0);
-                }
-            }
-            // Unloaded elements that overlap enter with a steepest-descent step, and the conjugacy
-            // restarts.
+            // The step on the loaded elements, clipped at p = 0; unloaded elements that overlap
+            // enter with a steepest-descent step, and then the conjugacy restarts.
+            self.changed.clear();
             conjugate = true;
-            for (p, &g) in self.p.iter_mut().zip(&self.g) {
-                if *p == 0.0 && g < 0.0 {
-                    *p = -tau * g;
+            for k in 0..n {
+                let (p, g) = (self.p[k], self.g[k]);
+                let predicted = if p > 0.0 { p - tau * self.t[k] } else { 0.0 };
+                let mut next = predicted.max(0.0);
+                if next == 0.0 && g < 0.0 {
+                    next = -tau * g;
                     conjugate = false;
                 }
+                if next != predicted {
+                    self.changed.push((k, next - predicted));
+                }
+                self.p[k] = next;
+            }
+            if self.changed.len() <= SPARSE_UPDATES && since_fresh < REFRESH {
+                for (u, &r) in self.u.iter_mut().zip(&self.r) {
+                    *u -= tau * r;
+                }
+                for &(k, c) in &self.changed {
+                    self.convolver.add_element(&mut self.u, k, c);
+                }
+                since_fresh += 1;
+            } else {
+                fresh = false;
             }
             if let Some(w) = load {
                 let total: f64 = self.p.iter().sum::<f64>() * area;
                 if !(total > 0.0) {
                     break;
                 }
-                self.p.iter_mut().for_each(|p| *p *= w / total);
+                let scale = w / total;
+                self.p.iter_mut().for_each(|p| *p *= scale);
+                self.u.iter_mut().for_each(|u| *u *= scale);
             }
         }
         Err(HalfSpaceError::NotConverged {
