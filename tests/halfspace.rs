@@ -314,8 +314,8 @@ fn warm_start_gives_the_cold_answer_in_fewer_iterations() {
         );
         // Both within 2e-4 of the converged pressures (the default tolerance's accuracy).
         assert!(pressure_difference(&cold.pressure, &warm.pressure) < 4e-4);
-        // Under load control the warm start saves a quarter of the steps (25 → 19 measured); under
-        // approach control the cold start (the rigid overlap, scaled) is already as close (13, 13).
+        // Under load control the warm start saves a quarter of the steps (24 → 18 measured); under
+        // approach control the cold start (the rigid overlap, scaled) is already as close (12, 12).
         match control {
             Control::Load(_) => assert!(
                 warm.iterations < cold.iterations,

@@ -41,7 +41,7 @@ impl Grid {
                 });
             }
         }
-        let elements = nx.checked_mul(ny).unwrap_or(usize::MAX);
+        let elements = nx.saturating_mul(ny);
         if nx == 0 || ny == 0 || elements > MAX_ELEMENTS {
             return Err(HalfSpaceError::GridSize {
                 nx,

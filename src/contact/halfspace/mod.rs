@@ -18,8 +18,14 @@
 //! - The conjugate-gradient method of Polonsky & Keer (Wear 231, 1999) on the elements with p > 0,
 //!   which keeps p ≥ 0 and, under load control, the load exactly (δ is the mean of h + u over the
 //!   loaded elements). Under approach control the same iteration runs without the load constraint and
-//!   without the mean: a projected conjugate gradient on the bound-constrained quadratic
-//!   ½ pᵀCp − (δ − h)ᵀp, p ≥ 0.
+//!   without the mean (a projected conjugate gradient on the bound-constrained quadratic
+//!   ½ pᵀCp − (δ − h)ᵀp, p ≥ 0), and each step first takes the energy-minimising multiple of p, the
+//!   load level that the conjugate gradient alone finds slowest (a third fewer steps than without).
+//!   The cold start is Polonsky & Keer's uniform pressure under load control, the rigid overlap
+//!   δ − h under approach control; a warm start takes a given pressure field.
+//! - One convolution per step: u is carried (u − τ·C t, plus the columns of C of the few elements
+//!   clipped or entered, summed directly) and recomputed by FFT when many change, every 25 steps, and
+//!   before a solution is accepted.
 //! - Convergence: the gap residual, relative: sqrt(Σ g² over the loaded elements and over the
 //!   unloaded ones with g < 0) / sqrt(Σ (δ − h)² over the elements with h < δ) ≤
 //!   [`SolveOptions::tolerance`], i.e. the violation of the contact conditions against the rigid

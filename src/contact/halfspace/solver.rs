@@ -196,30 +196,7 @@ impl Solver {
             }
         }
         if self.p.iter().all(|&p| p == 0.0) {
-            match control {
-                // Polonsky & Keer's start: uniform on every element that can touch.
-                Control::Load(_) => {
-                    for (p, &h) in self.p.iter_mut().zip(gap) {
-                        *p = if h.is_finite() { 1.0 } else { 0.0 };
-                    }
-                }
-                // The rigid overlap, scaled to the displacement it makes (least squares).
-                Control::Approach(d) => {
-                    for (p, &h) in self.p.iter_mut().zip(gap) {
-                        *p = (d - h).max(0.0);
-                    }
-                    self.convolver.apply(&self.p, &mut self.u);
-                    let (mut num, mut den) = (0.0, 0.0);
-                    for (&p, &u) in self.p.iter().zip(&self.u) {
-                        if p > 0.0 {
-                            num += p * u;
-                            den += u * u;
-                        }
-                    }
-                    let s = num / den;
-                    self.p.iter_mut().for_each(|p| *p *= s);
-                }
-            }
+            self.cold_start(gap, control);
         }
         if let Some(w) = load {
             let total: f64 = self.p.iter().sum::<f64>() * area;
@@ -229,15 +206,14 @@ impl Solver {
         let mut conjugate = false;
         let mut g_old = 1.0;
         self.t.fill(0.0);
-        let mut residual = f64::INFINITY;
         // u is carried from step to step (u − τ·C t plus the few elements clipped or entered),
         // recomputed by a full convolution when many change, every REFRESH steps, and before the
         // answer is accepted.
         let mut fresh = false;
         let mut since_fresh = 0;
-        let mut taken = 0;
-        for iteration in 0..=options.max_iterations {
-            taken = iteration;
+        let mut steps = 0;
+        let mut restarted = false;
+        let residual = loop {
             if !fresh {
                 self.convolver.apply(&self.p, &mut self.u);
                 fresh = true;
@@ -273,8 +249,7 @@ impl Solver {
                 Control::Approach(d) => d,
             };
             let (mut in_contact, mut violation, mut overlap) = (0.0, 0.0, 0.0);
-            for i in 0..n {
-                let h = gap[i];
+            for (i, &h) in gap.iter().enumerate() {
                 if !h.is_finite() {
                     self.g[i] = f64::INFINITY;
                     continue;
@@ -290,18 +265,19 @@ impl Solver {
                     overlap += (delta - h) * (delta - h);
                 }
             }
-            residual = ((in_contact + violation) / overlap).sqrt();
+            let residual = ((in_contact + violation) / overlap).sqrt();
             if residual <= options.tolerance {
                 if since_fresh == 0 {
-                    return Ok(self.solution(gap, delta, iteration));
+                    return Ok(self.solution(gap, delta, steps));
                 }
                 // Check against an exact u before accepting.
                 fresh = false;
                 continue;
             }
-            if iteration == options.max_iterations || !residual.is_finite() {
-                break;
+            if steps == options.max_iterations || !residual.is_finite() {
+                break residual;
             }
+            steps += 1;
 
             // Conjugate direction on the loaded elements.
             let ratio = if conjugate && g_old > 0.0 {
@@ -338,8 +314,21 @@ impl Solver {
                     den += (self.r[i] - mean) * self.t[i];
                 }
             }
-            if !(den > 0.0) {
-                break;
+            if den.is_nan() || den <= 0.0 {
+                // No descent left on the loaded elements (all were clipped, or their gap is
+                // already closed while others overlap): start again from the cold guess, once.
+                if restarted {
+                    break residual;
+                }
+                restarted = true;
+                self.cold_start(gap, control);
+                if let Some(w) = load {
+                    let total: f64 = self.p.iter().sum::<f64>() * area;
+                    self.p.iter_mut().for_each(|p| *p *= w / total);
+                }
+                conjugate = false;
+                fresh = false;
+                continue;
             }
             let tau = num / den;
             // The step on the loaded elements, clipped at p = 0; unloaded elements that overlap
@@ -372,19 +361,31 @@ impl Solver {
             }
             if let Some(w) = load {
                 let total: f64 = self.p.iter().sum::<f64>() * area;
-                if !(total > 0.0) {
-                    break;
+                if total.is_nan() || total <= 0.0 {
+                    break residual;
                 }
                 let scale = w / total;
                 self.p.iter_mut().for_each(|p| *p *= scale);
                 self.u.iter_mut().for_each(|u| *u *= scale);
             }
-        }
+        };
         Err(HalfSpaceError::NotConverged {
-            iterations: taken,
+            iterations: steps,
             residual,
             tolerance: options.tolerance,
         })
+    }
+
+    /// Polonsky & Keer's start under load control: uniform on every element that can touch; under
+    /// approach control the rigid overlap (its scale comes from the first step's line search).
+    fn cold_start(&mut self, gap: &[f64], control: Control) {
+        for (p, &h) in self.p.iter_mut().zip(gap) {
+            *p = match control {
+                Control::Load(_) if h.is_finite() => 1.0,
+                Control::Load(_) => 0.0,
+                Control::Approach(d) => (d - h).max(0.0),
+            };
+        }
     }
 
     fn solution(&mut self, gap: &[f64], approach: f64, iterations: usize) -> Solution {
