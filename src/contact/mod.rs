@@ -33,6 +33,7 @@ pub mod jump;
 pub mod lateral;
 pub mod placement;
 pub mod profile;
+pub mod rolling;
 pub mod search;
 pub mod shape;
 pub mod standard;
