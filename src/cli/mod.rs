@@ -13,6 +13,7 @@ mod profile;
 mod profile_export;
 mod receptance;
 mod reconstruct;
+mod roll;
 pub mod run_options;
 mod simulate;
 mod study;
@@ -63,6 +64,9 @@ pub enum Command {
     Contact(contact::ContactArgs),
     /// Lateral jump of the contact point while the wheel rolls over its flat.
     Jump(jump::JumpArgs),
+    /// The flat wheel rolled quasi-statically over its rail, the normal contact on the elastic
+    /// half-space: per position the wheel centre's drop, the approach, the peak pressure and the patch.
+    Roll(roll::RollArgs),
     /// A wheel or rail profile as CSV: y_mm,z_mm.
     ProfileExport(profile_export::ProfileExportArgs),
     /// A parameter study: runs over a grid of one or two parameters, in parallel, resumable, in shards.
@@ -154,6 +158,7 @@ pub fn run(command: &Command, out: &mut dyn Write) -> anyhow::Result<()> {
         Command::Receptance(args) => receptance::run(args, out),
         Command::Contact(args) => contact::run(args, out),
         Command::Jump(args) => jump::run(args, out),
+        Command::Roll(args) => roll::run(args, out),
         Command::ProfileExport(args) => profile_export::run(args, out),
         Command::Study(args) => study::run(args, out),
         Command::Merge(args) => merge::run(args, out),

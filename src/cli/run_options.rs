@@ -106,7 +106,7 @@ impl From<Input> for InputMode {
 }
 
 /// The flat options by their argument ids, in the order of [`FlatParams`].
-const FLAT_OPTIONS: [(&str, &str); 6] = [
+pub(crate) const FLAT_OPTIONS: [(&str, &str); 6] = [
     ("depth_mm", "--depth-mm"),
     ("alpha", "--alpha"),
     ("beta", "--beta"),
@@ -144,7 +144,7 @@ impl Args for RunArgs {
 }
 
 /// The flat options' own defaults are not used here (the preset's flat is): --help says so.
-fn preset_defaults(cmd: clap::Command) -> clap::Command {
+pub(crate) fn preset_defaults(cmd: clap::Command) -> clap::Command {
     FLAT_OPTIONS.iter().fold(cmd, |cmd, (id, _)| {
         cmd.mut_arg(*id, |arg| {
             let help = arg.get_help().map(|h| h.to_string()).unwrap_or_default();

@@ -7,3 +7,5 @@ pub mod gap;
 
 pub use flat::FlatDeviation;
 pub use gap::{Sections, Window, choose_window, fill_gap};
+pub mod solve;
+pub use solve::{Roll, RollPoint, RollingContact, RollingError, RollingOptions, RollingSolution, roll};
