@@ -213,10 +213,18 @@ impl Area {
     }
 }
 
+/// What the roll cost: the solver's iterations at each position and the wall time of the roll.
+#[derive(Debug, Serialize)]
+struct Work {
+    iterations: Vec<usize>,
+    roll_s: f64,
+}
+
 #[derive(Debug, Serialize)]
 struct Report {
     positions: Vec<Position>,
     area: Area,
+    work: Work,
     inputs: Inputs,
 }
 
@@ -354,7 +362,9 @@ pub fn run(args: &RollArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     };
     let positions: Vec<f64> = positions_mm.iter().map(|&x| mm_to_m(x)).collect();
     let load = load_kn * 1e3;
+    let start = std::time::Instant::now();
     let mut rolled = roll(&wheelset, &track, flat, &positions, load, &options)?;
+    let roll_s = start.elapsed().as_secs_f64();
     if let (Some(path), Some(at)) = (&args.out, args.pressure_at) {
         let warm = std::mem::take(&mut rolled.last_pressure);
         let s = rolled
@@ -375,6 +385,10 @@ pub fn run(args: &RollArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     let report = Report {
         positions: rolled.points.iter().map(Position::of).collect(),
         area: Area::of(rolled.contact.grid()),
+        work: Work {
+            iterations: rolled.points.iter().map(|p| p.iterations).collect(),
+            roll_s,
+        },
         inputs: Inputs {
             preset: preset.name.clone(),
             flat: resolved.inputs.flat.clone(),
