@@ -28,11 +28,13 @@
 
 pub mod conicity;
 pub mod format;
+pub mod halfspace;
 pub mod hertz;
 pub mod jump;
 pub mod lateral;
 pub mod placement;
 pub mod profile;
+pub mod rolling;
 pub mod search;
 pub mod shape;
 pub mod standard;
