@@ -1,7 +1,10 @@
 //! The Contact workspace: the wheel on its rail with the contact points at a lateral displacement, the
 //! rolling-radius difference Δr(y), and the contact positions per rolling step over the current flat
-//! (the paper's Fig. 13). Everything is computed by the contact library on a worker thread; the panel
-//! only draws the answer for the request it matches.
+//! (the paper's Fig. 13); and the pressure of the patch over the flat ([`pressure`]). Everything is
+//! computed by the contact library on worker threads; the panel only draws the answer for the request it
+//! matches.
+
+mod pressure;
 
 use super::Workspace;
 use super::session::Session;
@@ -53,15 +56,22 @@ fn points(v: impl IntoIterator<Item = (f64, f64)>) -> Vec<[f64; 2]> {
     v.into_iter().map(|(a, b)| [m_to_mm(a), m_to_mm(b)]).collect()
 }
 
-fn compute(r: &Request) -> Result<View, ContactError> {
+/// The wheelset of `wheel` profiles at nominal radius `radius` (m) on the track of `rail` profiles, both
+/// at their default placement.
+fn pair(wheel: Standard, rail: Standard, radius: f64) -> Result<(Wheelset, Track), ContactError> {
     let wheelset = Wheelset::new(
-        Profile::standard(r.wheel),
+        Profile::standard(wheel),
         WheelsetOptions {
-            radius: r.params.wheel_radius,
+            radius,
             ..WheelsetOptions::default()
         },
     )?;
-    let track = Track::new(Profile::standard(r.rail), TrackOptions::default())?;
+    let track = Track::new(Profile::standard(rail), TrackOptions::default())?;
+    Ok((wheelset, track))
+}
+
+fn compute(r: &Request) -> Result<View, ContactError> {
+    let (wheelset, track) = pair(r.wheel, r.rail, r.params.wheel_radius)?;
     let search = SearchOptions::default();
     let c = solve(&wheelset, &track, mm_to_m(r.lateral_mm), &search)?;
     let mut contacts = vec![[m_to_mm(c.right.side_u), m_to_mm(c.right.side_z)]];
@@ -127,7 +137,16 @@ fn compute(r: &Request) -> Result<View, ContactError> {
     })
 }
 
+/// What the workspace shows below its controls.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Page {
+    Profiles,
+    Pressure,
+}
+
 pub struct ContactWorkspace {
+    page: Page,
+    pressure: pressure::PressurePanel,
     wheel: Standard,
     rail: Standard,
     lateral_mm: f64,
@@ -139,6 +158,8 @@ pub struct ContactWorkspace {
 impl Default for ContactWorkspace {
     fn default() -> Self {
         Self {
+            page: Page::Profiles,
+            pressure: pressure::PressurePanel::default(),
             wheel: Standard::Lmb10,
             rail: Standard::Chn60,
             lateral_mm: 0.0,
@@ -186,17 +207,33 @@ impl ContactWorkspace {
         }
     }
 
-    fn controls(&mut self, ui: &mut egui::Ui) {
+    fn roll_request(&mut self, session: &Session) -> pressure::RollRequest {
+        pressure::RollRequest {
+            wheel: self.wheel,
+            rail: self.rail,
+            lateral_mm: self.lateral_mm,
+            load_kn: self.pressure.load_kn(session),
+            params: session.params,
+        }
+    }
+
+    fn controls(&mut self, ui: &mut egui::Ui, session: &Session) {
+        ui.horizontal(|ui| {
+            ui.selectable_value(&mut self.page, Page::Profiles, "Profiles and jump");
+            ui.selectable_value(&mut self.page, Page::Pressure, "Pressure over the flat");
+        });
         ui.horizontal_wrapped(|ui| {
             let pick = |ui: &mut egui::Ui, id: &str, label: &str, value: &mut Standard, options: &[Standard]| {
-                ui.label(label);
+                let label = ui.label(label);
                 egui::ComboBox::from_id_salt(id)
                     .selected_text(value.name())
                     .show_ui(ui, |ui| {
                         for &s in options {
                             ui.selectable_value(value, s, s.name());
                         }
-                    });
+                    })
+                    .response
+                    .labelled_by(label.id);
             };
             pick(ui, "contact wheel", "Wheel", &mut self.wheel, &WHEELS);
             pick(ui, "contact rail", "Rail", &mut self.rail, &RAILS);
@@ -212,6 +249,9 @@ impl ContactWorkspace {
                     .text("search tolerance")
                     .suffix(" µm"),
             );
+            if self.page == Page::Pressure {
+                self.pressure.load_control(ui, session);
+            }
         });
     }
 }
@@ -222,13 +262,18 @@ impl Workspace for ContactWorkspace {
     }
 
     fn ui(&mut self, ui: &mut egui::Ui, session: &mut Session) {
-        self.controls(ui);
+        self.controls(ui, session);
         self.update(ui.ctx(), self.request(session));
-        if self.pending.is_some() {
+        if self.page == Page::Pressure {
+            let request = self.roll_request(session);
+            self.pressure.update(ui.ctx(), request);
+        }
+        let busy = self.pending.is_some() || (self.page == Page::Pressure && self.pressure.busy());
+        if busy {
             ui.ctx().request_repaint_after(std::time::Duration::from_millis(50));
         }
         ui.horizontal(|ui| {
-            if self.pending.is_some() {
+            if busy {
                 ui.spinner();
             }
             ui.label(format!(
@@ -254,6 +299,10 @@ impl Workspace for ContactWorkspace {
             "equivalent conicity at {AMPLITUDE_MM} mm: {conicity}; {}",
             view.jump
         ));
+        if self.page == Page::Pressure {
+            self.pressure.ui(ui);
+            return;
+        }
         let height = ((ui.available_height() - 20.0) / 2.0).max(160.0);
         Plot::new("contact profiles")
             .height(height)
