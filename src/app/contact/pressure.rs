@@ -120,7 +120,7 @@ fn compute(r: &RollRequest, cancel: &AtomicBool) -> Result<Option<RollView>, Str
         lateral: mm_to_m(r.lateral_mm),
         ..RollingOptions::default()
     };
-    let pass = |contact: &mut RollingContact| -> Result<Option<(Vec<RollPoint>, Vec<Vec<f32>>)>, RollingError> {
+    let pass = |contact: &mut RollingContact| -> Result<Option<Rolled>, RollingError> {
         let mut points = Vec::with_capacity(positions.len());
         let mut fields = Vec::with_capacity(positions.len());
         let mut warm: Option<Vec<f64>> = None;
@@ -259,6 +259,9 @@ fn field_image(grid: &Grid, field: &[f32], scale_mpa: f64) -> ColorImage {
     }
     ColorImage::new([nx, ny], pixels)
 }
+
+/// The figures and pressure fields of a roll's positions.
+type Rolled = (Vec<RollPoint>, Vec<Vec<f32>>);
 
 /// Results kept for a request, or why there are none.
 type Outcome = Result<Option<RollView>, String>;
