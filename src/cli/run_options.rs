@@ -53,7 +53,8 @@ pub struct RunOptions {
     pub surface: Option<PathBuf>,
     /// How the flat enters the contact: the radius deviation of the section under the contact (the
     /// paper's), the wheel centre's trajectory over a rigid rail from the geometry, or a normal contact
-    /// spread over strips across the tread, each with its own section's radius deviation.
+    /// spread over strips across the tread, each with its own section's radius deviation, or the
+    /// non-Hertzian normal contact on the elastic half-space over the whole patch.
     #[arg(long, value_enum, default_value_t = Input::RadiusDeviation)]
     pub input: Input,
     /// Where the wheel lands: support, midspan, or a fraction of the span after a support (0 … 1);
@@ -93,6 +94,7 @@ pub enum Input {
     RadiusDeviation,
     Trajectory,
     MultiStrip,
+    HalfSpace,
 }
 
 impl From<Input> for InputMode {
@@ -101,6 +103,7 @@ impl From<Input> for InputMode {
             Input::RadiusDeviation => InputMode::RadiusDeviation,
             Input::Trajectory => InputMode::Trajectory,
             Input::MultiStrip => InputMode::MultiStrip,
+            Input::HalfSpace => InputMode::HalfSpace,
         }
     }
 }

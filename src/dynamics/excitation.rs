@@ -18,6 +18,7 @@
 //! the flat as the contact geometry of the profiles finds it ([`super::SectionRule::ContactPoint`]).
 
 use super::DynamicsError;
+use super::halfspace::HalfSpaceLaw;
 use crate::contact::lateral::Clearance;
 use crate::geometry::FlatGeometry;
 use crate::geometry::baselines::{Baseline, Quantity};
@@ -32,10 +33,16 @@ pub enum InputMode {
     RadiusDeviation,
     Trajectory,
     MultiStrip,
+    HalfSpace,
 }
 
 impl InputMode {
-    pub const ALL: [InputMode; 3] = [InputMode::RadiusDeviation, InputMode::Trajectory, InputMode::MultiStrip];
+    pub const ALL: [InputMode; 4] = [
+        InputMode::RadiusDeviation,
+        InputMode::Trajectory,
+        InputMode::MultiStrip,
+        InputMode::HalfSpace,
+    ];
 
     /// The name used on the command line, in presets and in study files.
     pub fn name(self) -> &'static str {
@@ -43,6 +50,7 @@ impl InputMode {
             InputMode::RadiusDeviation => "radius-deviation",
             InputMode::Trajectory => "trajectory",
             InputMode::MultiStrip => "multi-strip",
+            InputMode::HalfSpace => "half-space",
         }
     }
 
@@ -89,6 +97,8 @@ pub struct Across<'a> {
     pub follow_hertz: bool,
     /// The strips of the multi-strip mode: their clearance and stiffness per strip (N/m).
     pub strips: Option<(&'a Clearance, f64)>,
+    /// The half-space contact law of the half-space mode.
+    pub half_space: Option<Arc<HalfSpaceLaw>>,
 }
 
 /// Sampling step of the input table, m: far below the distance rolled in one time step at any speed of
@@ -204,6 +214,7 @@ pub struct Excitation {
     /// Hertz coefficient at each sample, when it follows the contact point, m/N^(2/3).
     hertz: Option<Vec<f64>>,
     pub strips: Option<Strips>,
+    pub half_space: Option<Arc<HalfSpaceLaw>>,
 }
 
 /// The flat's opening at tread coordinate s and local wheel y, m, and the half-width outside which it is 0.
@@ -214,7 +225,19 @@ impl Excitation {
     /// that do not carry one), with the tread across its width when the run uses the profiles. `None` for
     /// a smooth wheel.
     pub fn new(input: &FlatInput, wheel_radius: f64, across: Option<&Across>) -> Result<Option<Self>, DynamicsError> {
+        let half_space = across.and_then(|a| a.half_space.clone());
+        if input.mode == InputMode::HalfSpace && half_space.is_none() {
+            return Err(DynamicsError::Invalid {
+                parameter: "input".into(),
+                value: f64::NAN,
+                allowed: "half-space with the contact law of the profiles (an internal call without it)".into(),
+            });
+        }
         let (half, radius, (opening, half_width)): (f64, f64, Opening) = match &input.source {
+            // A smooth wheel carries the half-space law all the same: its contact is not Hertz's.
+            FlatSource::None if input.mode == InputMode::HalfSpace => {
+                (0.0, wheel_radius, (Box::new(|_: f64, _: f64| 0.0), 0.0))
+            }
             FlatSource::None => return Ok(None),
             FlatSource::Geometry(g) => {
                 let r = g.wheel_radius();
@@ -310,6 +333,11 @@ impl Excitation {
         };
         let values = match (input.mode, &strips) {
             (InputMode::Trajectory, _) => trajectory.clone(),
+            // The rigid lift of the undeformed surfaces over the patch area.
+            (InputMode::HalfSpace, _) => {
+                let law = half_space.as_ref().expect("checked above");
+                (0..n).map(|i| law.lift_at(s_at(i))).collect()
+            }
             // The strips' rigid lift: how far the lowest strip is from touching.
             (InputMode::MultiStrip, Some(st)) => {
                 (0..n).map(|i| st.at_sample(i).fold(f64::INFINITY, f64::min)).collect()
@@ -328,7 +356,13 @@ impl Excitation {
             nominal_section,
             hertz,
             strips,
+            half_space,
         }))
+    }
+
+    /// Whether the wheel has a flat (a smooth wheel has a table only for the half-space contact law).
+    pub fn has_flat(&self) -> bool {
+        self.half_length > 0.0
     }
 
     /// Sample index and fraction at s, if s is inside the table.
@@ -392,6 +426,9 @@ impl Excitation {
     /// the Hertz coefficient `g` of the run and the flexibility `c` in series.
     #[inline]
     pub fn force(&self, delta: f64, s: f64, g: f64, c: f64) -> f64 {
+        if let Some(law) = &self.half_space {
+            return law.force_in_series(delta, s, c);
+        }
         match &self.strips {
             Some(st) => st.force_in_series(delta, c, self.locate(s)),
             None => super::hertz::force_in_series(delta - self.at(s), self.hertz_at(s).unwrap_or(g), c),
@@ -401,6 +438,9 @@ impl Excitation {
     /// Compression of the flat wheel's contact under the force `p` off the flat (m) and its tangent
     /// stiffness (N/m), for the static start, with the run's coefficient `g`.
     pub fn compression(&self, p: f64, g: f64) -> (f64, f64) {
+        if let Some(law) = &self.half_space {
+            return law.compression(p);
+        }
         match &self.strips {
             Some(st) => st.compression(p),
             None => (super::hertz::compression(p, g), super::hertz::tangent_stiffness(p, g)),
@@ -410,6 +450,9 @@ impl Excitation {
     /// Tangent stiffness of the flat wheel's contact at the force `p`, N/m, with the run's `g`: the
     /// strips with none opened (the most of them touching), or Hertz with the smallest G over the flat.
     pub fn stiffness_bound(&self, p: f64, g: f64) -> f64 {
+        if let Some(law) = &self.half_space {
+            return law.stiffness_bound(p);
+        }
         match &self.strips {
             Some(st) => st.compression(p).1,
             None => super::hertz::tangent_stiffness(p, self.min_hertz().map_or(g, |m| m.min(g))),

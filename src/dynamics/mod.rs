@@ -15,6 +15,7 @@
 //!   it grows as the wheel rolls, so the flat's leading side (s < 0) meets the rail first.
 
 pub mod excitation;
+pub mod halfspace;
 pub mod hertz;
 pub mod integrator;
 pub mod kernels;
@@ -32,7 +33,7 @@ pub mod vehicle;
 pub use excitation::{FlatInput, FlatSource, InputMode};
 pub use params::{
     BeamTheory, ContactParams, HertzCoefficient, ImpactPosition, ProfilePair, RailSection, RunParams, SectionRule,
-    Side, Simulation, SolverParams, SpringDamper, StripParams, SupportLayer, TrackParams, VehicleKind, VehicleParams,
+    HalfSpaceParams, Side, Simulation, SolverParams, SpringDamper, StripParams, SupportLayer, TrackParams, VehicleKind, VehicleParams,
 };
 pub use receptance::{Receptance, ReceptancePoint, Resonance, receptance};
 pub use run::{Control, Histories, RunOutput, RunSummary, simulate};

@@ -71,6 +71,9 @@ pub struct Model {
     pub wheel_force: Vec<f64>,
     pub wheel_rail_displacement: Vec<f64>,
     pub flat_input: f64,
+    /// The flat wheel's contact approach (its compression, without the series flexibility of the left-out
+    /// rail modes), m.
+    pub flat_approach: f64,
     /// Tread coordinate at the flat wheel's contact, m.
     pub flat_s: f64,
     pub pad_force: f64,
@@ -182,6 +185,7 @@ impl Model {
             wheel_force: vec![0.0; wheels],
             wheel_rail_displacement: vec![0.0; wheels],
             flat_input: 0.0,
+            flat_approach: 0.0,
             flat_s: 0.0,
             pad_force: 0.0,
         }
@@ -314,8 +318,11 @@ impl System for Model {
                 let delta = wheel.point.eval(x) - u;
                 let p = match &self.flat {
                     Some(f) if f.wheel == w => {
-                        f.excitation
-                            .force(delta, self.flat_s, self.hertz_g, self.residual_flexibility)
+                        let p = f
+                            .excitation
+                            .force(delta, self.flat_s, self.hertz_g, self.residual_flexibility);
+                        self.flat_approach = delta - self.residual_flexibility * p;
+                        p
                     }
                     _ => hertz::force_in_series(delta, self.hertz_g, self.residual_flexibility),
                 };

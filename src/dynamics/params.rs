@@ -413,6 +413,38 @@ impl Default for StripParams {
     }
 }
 
+/// The normal contact on the elastic half-space (input mode `half-space`), tabulated once per flat.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct HalfSpaceParams {
+    /// Side of the square pressure elements, m (CONTACT's 0.4 mm for wheel–rail patches).
+    pub element: f64,
+    /// Spacing of the rolling positions of the table, m.
+    pub position_step: f64,
+    /// Approach steps per position, from first touch to the approach of the largest tabulated force.
+    pub approach_steps: usize,
+    /// The table covers forces up to this multiple of the static wheel load (beyond it the law is
+    /// extrapolated as a Hertzian F^(2/3) ∝ δ).
+    pub force_factor: f64,
+    /// Shear modulus of wheel and rail steel, Pa.
+    pub shear_modulus: f64,
+    /// Poisson's ratio of wheel and rail steel.
+    pub poisson: f64,
+}
+
+impl Default for HalfSpaceParams {
+    fn default() -> Self {
+        Self {
+            element: 0.4e-3,
+            position_step: 1e-3,
+            approach_steps: 12,
+            force_factor: 8.0,
+            shear_modulus: 82e9,
+            poisson: 0.28,
+        }
+    }
+}
+
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields, default)]
 pub struct ContactParams {
@@ -420,6 +452,7 @@ pub struct ContactParams {
     pub section: SectionRule,
     pub profiles: ProfilePair,
     pub strips: StripParams,
+    pub half_space: HalfSpaceParams,
 }
 
 impl ContactParams {
@@ -428,6 +461,7 @@ impl ContactParams {
         self.hertz == HertzCoefficient::Profiles
             || self.section == SectionRule::ContactPoint
             || mode == super::InputMode::MultiStrip
+            || mode == super::InputMode::HalfSpace
     }
 }
 

@@ -5,7 +5,11 @@
 
 use super::DynamicsError;
 use super::excitation::{FlatInput, FlatSource};
-use super::params::{ProfilePair, Side};
+use super::halfspace::{HalfSpaceLaw, TableRange};
+use super::params::{HalfSpaceParams, ProfilePair, Side};
+use crate::contact::halfspace::{Control, SolveOptions};
+use crate::contact::rolling::{FlatDeviation, RollingContact, RollingError, RollingOptions};
+use std::sync::Arc;
 use crate::contact::format::{ReadOptions, load};
 use crate::contact::hertz::{Elastic, coefficient};
 use crate::contact::lateral::Clearance;
@@ -120,4 +124,69 @@ pub fn strip_stiffness(clearance: &Clearance, g: f64, static_load: f64) -> f64 {
     let delta = super::hertz::compression(static_load, g);
     let overlap: f64 = clearance.gap.iter().map(|&c| (delta - c).max(0.0)).sum();
     static_load / overlap
+}
+
+/// Rolling positions beyond each end of the flat that the half-space table covers, m: the largest patch
+/// (its semi-length at the table's largest force, about 15 mm at eight times the static load on a
+/// 460 mm wheel) must be clear of the flat at the first and last position.
+const HALF_SPACE_REACH: f64 = 0.03;
+
+impl Pair {
+    /// The flat wheel's normal contact on the elastic half-space, tabulated over the flat
+    /// ([`HalfSpaceLaw`]), for forces up to `params.force_factor` × `static_load`.
+    pub fn half_space_law(
+        &self,
+        flat: &FlatInput,
+        params: &HalfSpaceParams,
+        static_load: f64,
+    ) -> Result<Arc<HalfSpaceLaw>, DynamicsError> {
+        let elastic = Elastic::from_shear(params.shear_modulus, params.poisson);
+        // Only a surface enters the gap; a model that is a wheel-centre trajectory is refused here once.
+        let deviation = || match &flat.source {
+            FlatSource::None => Some(FlatDeviation::none()),
+            FlatSource::Geometry(g) => Some(FlatDeviation::from_geometry(g.clone())),
+            FlatSource::Baseline(b) => FlatDeviation::from_baseline(b.clone()),
+        };
+        let Some(first) = deviation() else {
+            return Err(DynamicsError::Invalid {
+                parameter: "input".into(),
+                value: f64::NAN,
+                allowed: "half-space with a flat surface: a wheel-centre trajectory model is not a surface (use \
+                          chord, haversine or indentation)"
+                    .into(),
+            });
+        };
+        let half = first.half_length;
+        let (start, end) = (-half - HALF_SPACE_REACH, half + HALF_SPACE_REACH);
+        let positions = ((end - start) / params.position_step).ceil() as usize + 1;
+        let xs: Vec<f64> = (0..positions).map(|i| start + i as f64 * params.position_step).collect();
+        let max_force = params.force_factor * static_load;
+        let options = RollingOptions {
+            element: params.element,
+            elastic,
+            lateral: self.lateral,
+            solve: SolveOptions::default(),
+        };
+        let table_error = |e: &dyn std::fmt::Display| contact_error("contact.half_space", e);
+        // The potential area is chosen for half again the largest force, so the table's largest overlaps
+        // stay inside it over the flat too.
+        let make = || -> Result<RollingContact, RollingError> {
+            let flat = deviation().unwrap_or_else(FlatDeviation::none);
+            RollingContact::new(&self.wheelset, &self.track, flat, &xs, 1.5 * max_force, &options)
+        };
+        let mut far = make().map_err(|e| table_error(&e))?;
+        let approach = far
+            .solve_at(start, Control::Load(max_force), None)
+            .map_err(|e| table_error(&e))?
+            .solution
+            .approach;
+        let range = TableRange {
+            start,
+            step: params.position_step,
+            positions,
+            max_overlap: 1.2 * approach,
+            overlaps: params.approach_steps,
+        };
+        HalfSpaceLaw::cached(&make, &range, &elastic).map_err(|e| table_error(&e))
+    }
 }

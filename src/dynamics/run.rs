@@ -94,6 +94,8 @@ pub struct Histories {
     pub flat_wheel_x: Vec<f64>,
     /// The flat's input e at the flat wheel, m.
     pub flat_input: Vec<f64>,
+    /// The flat wheel's contact approach, m (its compression without the left-out rail modes' flexibility).
+    pub flat_approach: Vec<f64>,
     /// Wheel rotation from the flat centre at the bottom, rad.
     pub flat_angle: Vec<f64>,
     /// Local wheel y of the section the flat wheel's contact rolls on, m.
@@ -171,7 +173,7 @@ pub fn simulate(sim: &Simulation, flat: &FlatInput, speed: f64, control: &Contro
     let half = excitation.as_ref().map_or(0.0, |e| e.half_length);
     let placement = place(sim, &vehicle, flat_wheel, half, speed)?;
     let dip_angle = excitation.as_ref().map_or(0.0, |e| e.dip_angle);
-    let has_flat = excitation.is_some();
+    let has_flat = excitation.as_ref().is_some_and(|e| e.has_flat());
     let flat_on_wheel = excitation.map(|excitation| FlatOnWheel {
         wheel: flat_wheel,
         excitation,
@@ -281,6 +283,11 @@ fn flat_contact(
             allowed: "profiles whose contact point is Hertzian (both relative curvatures positive)".into(),
         })?,
     };
+    let half_space = if flat.mode == InputMode::HalfSpace {
+        Some(pair.half_space_law(flat, &contact.half_space, static_load)?)
+    } else {
+        None
+    };
     let strips = if flat.mode == InputMode::MultiStrip {
         let c = pair.clearance(contact.strips.width, contact.strips.gap_limit, false)?;
         let stiffness = profiles::strip_stiffness(&c, g, static_load);
@@ -292,6 +299,7 @@ fn flat_contact(
         following: following.as_ref().map(|c| (c, contact.profiles.tolerance)),
         follow_hertz,
         strips: strips.as_ref().map(|(c, k)| (c, *k)),
+        half_space,
     };
     Ok((Excitation::new(flat, radius, Some(&across))?, g))
 }
@@ -380,6 +388,7 @@ impl Histories {
             pad_force: Vec::with_capacity(n),
             flat_wheel_x: Vec::with_capacity(n),
             flat_input: Vec::with_capacity(n),
+            flat_approach: Vec::with_capacity(n),
             flat_angle: Vec::with_capacity(n),
             contact_section: Vec::with_capacity(n),
         }
@@ -415,6 +424,7 @@ impl Histories {
         self.pad_force.push(model.pad_force);
         self.flat_wheel_x.push(model.wheel_x(fw, t));
         self.flat_input.push(model.flat_input);
+        self.flat_approach.push(model.flat_approach);
         let s = model.flat.as_ref().map_or(0.0, |f| f.s0 + model.speed * t);
         self.flat_angle.push(s / model.wheel_radius);
         self.contact_section

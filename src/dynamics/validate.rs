@@ -123,7 +123,15 @@ pub fn contact(c: &ContactParams) -> Checked {
     within(p, "lateral", pr.lateral, -0.05, 0.05, "m")?;
     within(p, "tolerance", pr.tolerance, 0.0, 1e-3, "m")?;
     within("contact.strips", "width", c.strips.width, 1e-5, 5e-3, "m")?;
-    within("contact.strips", "gap_limit", c.strips.gap_limit, 1e-5, 0.02, "m")
+    within("contact.strips", "gap_limit", c.strips.gap_limit, 1e-5, 0.02, "m")?;
+    let h = "contact.half_space";
+    let hs = &c.half_space;
+    within(h, "element", hs.element, 0.05e-3, 2e-3, "m")?;
+    within(h, "position_step", hs.position_step, 0.1e-3, 10e-3, "m")?;
+    within(h, "approach_steps", hs.approach_steps as f64, 2.0, 200.0, "")?;
+    within(h, "force_factor", hs.force_factor, 1.5, 50.0, "(a multiple of the static wheel load)")?;
+    within(h, "shear_modulus", hs.shear_modulus, 1e9, 1e12, "Pa")?;
+    within(h, "poisson", hs.poisson, 0.0, 0.49, "")
 }
 
 fn within(prefix: &str, field: &str, value: f64, lo: f64, hi: f64, unit: &str) -> Checked {

@@ -124,6 +124,7 @@ mod tests {
             pad_force: samples(3e4),
             flat_wheel_x: samples(0.01),
             flat_input: samples(1e-5),
+            flat_approach: samples(9e-5),
             flat_angle: samples(-0.1),
             contact_section: samples(1e-3),
         }

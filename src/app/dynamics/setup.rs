@@ -333,6 +333,11 @@ impl Setup {
                                 "The normal contact spread over strips across the tread (profiles of the \
                                  preset), each with its own section's radius deviation.",
                             );
+                        ui.radio_value(&mut self.mode, InputMode::HalfSpace, "half-space")
+                            .on_hover_text(
+                                "The non-Hertzian normal contact on the elastic half-space over the whole \
+                                 patch (profiles of the preset), tabulated once per flat.",
+                            );
                     })
                     .response
                 });
