@@ -46,7 +46,11 @@ fn a_smooth_wheel_on_the_half_space_carries_the_force_of_the_hertz_contact_of_th
     // The 1 %: the force of a smooth wheel is set by the vehicle's weight and the support passing,
     // which the contact law changes only through its stiffness.
     assert!(worst < 0.01 * b.summary.static_load, "{worst}");
-    assert!((a.summary.static_load / b.summary.static_load - 1.0).abs() < 1e-6);
+    // The full vehicle shares its weight over eight contacts: a softer or stiffer flat-wheel contact moves
+    // a little load to the others, far below the 1 % of the force check.
+    let shift = a.summary.static_load / b.summary.static_load - 1.0;
+    println!("static load half-space / Hertz − 1: {shift:.2e}");
+    assert!(shift.abs() < 1e-3, "{shift}");
 }
 
 #[test]
@@ -195,4 +199,10 @@ fn p1_of_the_four_input_modes_on_the_wear_stages_and_the_haversine() {
         "largest distance from half-space: radius deviation {:.1} %, trajectory {:.1} %, multi-strip {:.1} %",
         spread[0], spread[1], spread[2]
     );
+    // Pieringer, Kropp & Nielsen (Wear 314, 2014, 273–281) found, against the same kind of reference, that
+    // a Hertz spring fed with the wheel-centre trajectory comes close and one fed with the radius deviation
+    // can be far off. The same holds here: the trajectory within 20 %, the radius deviation off by more than
+    // half on the sharp new flat.
+    assert!(spread[1] < 20.0, "trajectory {:.1} % from the half-space", spread[1]);
+    assert!(spread[0] > 50.0, "radius deviation only {:.1} % from the half-space", spread[0]);
 }
