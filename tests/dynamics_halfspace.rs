@@ -136,7 +136,10 @@ fn p1_on_the_half_space_converges_with_the_time_step_and_the_element_size() {
         ("positions every 0.5 mm", p1(&fine_positions)),
         ("24 approach steps", p1(&more_approaches)),
     ];
-    println!("new 0.6 mm flat, 120 km/h, half-space: P1 {:.2} kN (defaults)", reference / 1e3);
+    println!(
+        "new 0.6 mm flat, 120 km/h, half-space: P1 {:.2} kN (defaults)",
+        reference / 1e3
+    );
     for (what, p) in rows {
         let change = p / reference - 1.0;
         println!("  {what}: {:.2} kN ({:+.2} %)", p / 1e3, 100.0 * change);
@@ -204,5 +207,9 @@ fn p1_of_the_four_input_modes_on_the_wear_stages_and_the_haversine() {
     // can be far off. The same holds here: the trajectory within 20 %, the radius deviation off by more than
     // half on the sharp new flat.
     assert!(spread[1] < 20.0, "trajectory {:.1} % from the half-space", spread[1]);
-    assert!(spread[0] > 50.0, "radius deviation only {:.1} % from the half-space", spread[0]);
+    assert!(
+        spread[0] > 50.0,
+        "radius deviation only {:.1} % from the half-space",
+        spread[0]
+    );
 }

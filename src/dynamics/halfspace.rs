@@ -48,8 +48,6 @@ pub struct HalfSpaceLaw {
     lift: Vec<f64>,
     /// F^(2/3) at (position i, overlap k), position-major, N^(2/3).
     table: Vec<f64>,
-    /// The solve off the flat (the first position's gap without the flat is the same everywhere there).
-    far: usize,
     /// Solves done to build the table, and the solver iterations they took.
     pub solves: usize,
     pub iterations: usize,
@@ -69,7 +67,12 @@ impl HalfSpaceLaw {
         let (fields, key) = fingerprint(&contact, range, elastic);
         static CACHE: OnceLock<Mutex<VecDeque<(u64, Arc<HalfSpaceLaw>)>>> = OnceLock::new();
         let cache = CACHE.get_or_init(|| Mutex::new(VecDeque::new()));
-        if let Some((_, law)) = cache.lock().unwrap_or_else(|e| e.into_inner()).iter().find(|(k, _)| *k == key) {
+        if let Some((_, law)) = cache
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .iter()
+            .find(|(k, _)| *k == key)
+        {
             return Ok(law.clone());
         }
         let law = Arc::new(Self::build(make, contact, range, fields)?);
@@ -84,7 +87,12 @@ impl HalfSpaceLaw {
     }
 
     /// Solves the table. `fields`: the gap at every position (position-major), as [`fingerprint`] made them.
-    fn build(make: &MakeContact, first: RollingContact, range: &TableRange, fields: Vec<f64>) -> Result<Self, TableError> {
+    fn build(
+        make: &MakeContact,
+        first: RollingContact,
+        range: &TableRange,
+        fields: Vec<f64>,
+    ) -> Result<Self, TableError> {
         let n = first.grid().len();
         let samples = range.overlaps + 1;
         let overlap_step = range.max_overlap / range.overlaps as f64;
@@ -153,7 +161,6 @@ impl HalfSpaceLaw {
             samples,
             lift,
             table,
-            far: 0,
             solves: solve_rows.len() * range.overlaps,
             iterations,
         })
@@ -221,21 +228,21 @@ impl HalfSpaceLaw {
     }
 
     /// Approach under the force `p` off the flat (m) and the tangent stiffness there (N/m), for the
-    /// static start.
+    /// static start: from the first position, which lies beyond the flat's reach.
     pub fn compression(&self, p: f64) -> (f64, f64) {
-        let (mut lo, mut hi) = (self.lift[self.far], self.lift[self.far] + self.overlap_step);
-        while self.row(self.far, hi).0 < p && hi < 1.0 {
+        let (mut lo, mut hi) = (self.lift[0], self.lift[0] + self.overlap_step);
+        while self.row(0, hi).0 < p && hi < 1.0 {
             hi += hi - lo;
         }
         for _ in 0..100 {
             let mid = 0.5 * (lo + hi);
-            if self.row(self.far, mid).0 < p {
+            if self.row(0, mid).0 < p {
                 lo = mid;
             } else {
                 hi = mid;
             }
         }
-        (hi, self.row(self.far, hi).1)
+        (hi, self.row(0, hi).1)
     }
 
     /// The largest tangent stiffness of the contact at forces up to `p` anywhere over the flat, N/m: for
@@ -246,7 +253,11 @@ impl HalfSpaceLaw {
             let row = &self.table[i * self.samples..(i + 1) * self.samples];
             let phi_p = p.max(0.0).powf(2.0 / 3.0);
             // The row's slope at the overlap where it carries p (or its last piece beyond the table).
-            let k = row.iter().position(|&phi| phi >= phi_p).unwrap_or(self.samples - 1).max(1);
+            let k = row
+                .iter()
+                .position(|&phi| phi >= phi_p)
+                .unwrap_or(self.samples - 1)
+                .max(1);
             let slope = (row[k] - row[k - 1]) / self.overlap_step;
             bound = bound.max(1.5 * phi_p.max(row[k]).sqrt() * slope);
         }
@@ -272,7 +283,17 @@ fn fingerprint(contact: &RollingContact, range: &TableRange, elastic: &Elastic) 
         contact.gap_at(range.start + i as f64 * range.step, out);
     }
     let mut h = std::collections::hash_map::DefaultHasher::new();
-    for v in [g.x0, g.y0, g.dx, g.dy, elastic.young, elastic.poisson, range.start, range.step, range.max_overlap] {
+    for v in [
+        g.x0,
+        g.y0,
+        g.dx,
+        g.dy,
+        elastic.young,
+        elastic.poisson,
+        range.start,
+        range.step,
+        range.max_overlap,
+    ] {
         v.to_bits().hash(&mut h);
     }
     (g.nx, g.ny, range.positions, range.overlaps).hash(&mut h);

@@ -32,8 +32,9 @@ pub mod vehicle;
 
 pub use excitation::{FlatInput, FlatSource, InputMode};
 pub use params::{
-    BeamTheory, ContactParams, HertzCoefficient, ImpactPosition, ProfilePair, RailSection, RunParams, SectionRule,
-    HalfSpaceParams, Side, Simulation, SolverParams, SpringDamper, StripParams, SupportLayer, TrackParams, VehicleKind, VehicleParams,
+    BeamTheory, ContactParams, HalfSpaceParams, HertzCoefficient, ImpactPosition, ProfilePair, RailSection, RunParams,
+    SectionRule, Side, Simulation, SolverParams, SpringDamper, StripParams, SupportLayer, TrackParams, VehicleKind,
+    VehicleParams,
 };
 pub use receptance::{Receptance, ReceptancePoint, Resonance, receptance};
 pub use run::{Control, Histories, RunOutput, RunSummary, simulate};

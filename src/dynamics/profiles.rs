@@ -7,14 +7,14 @@ use super::DynamicsError;
 use super::excitation::{FlatInput, FlatSource};
 use super::halfspace::{HalfSpaceLaw, TableRange};
 use super::params::{HalfSpaceParams, ProfilePair, Side};
-use crate::contact::halfspace::{Control, SolveOptions};
-use crate::contact::rolling::{FlatDeviation, RollingContact, RollingError, RollingOptions};
-use std::sync::Arc;
 use crate::contact::format::{ReadOptions, load};
+use crate::contact::halfspace::{Control, SolveOptions};
 use crate::contact::hertz::{Elastic, coefficient};
 use crate::contact::lateral::Clearance;
+use crate::contact::rolling::{FlatDeviation, RollingContact, RollingError, RollingOptions};
 use crate::contact::{ProfileKind, SearchOptions, Track, TrackOptions, Wheelset, WheelsetOptions, solve};
 use crate::files;
+use std::sync::Arc;
 
 /// Lateral resolution of the section that follows the contact point, m.
 pub const SECTION_STEP: f64 = 0.25e-3;
@@ -173,7 +173,9 @@ impl Pair {
         let half = first.half_length;
         let (start, end) = (-half - HALF_SPACE_REACH, half + HALF_SPACE_REACH);
         let positions = ((end - start) / params.position_step).ceil() as usize + 1;
-        let xs: Vec<f64> = (0..positions).map(|i| start + i as f64 * params.position_step).collect();
+        let xs: Vec<f64> = (0..positions)
+            .map(|i| start + i as f64 * params.position_step)
+            .collect();
         let max_force = params.force_factor * static_load;
         let options = RollingOptions {
             element: params.element,

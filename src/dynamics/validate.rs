@@ -244,7 +244,14 @@ pub fn contact(c: &ContactParams) -> Checked {
     within(h, "element", hs.element, 0.05e-3, 2e-3, "m")?;
     within(h, "position_step", hs.position_step, 0.1e-3, 10e-3, "m")?;
     within(h, "approach_steps", hs.approach_steps as f64, 2.0, 200.0, "")?;
-    within(h, "force_factor", hs.force_factor, 1.5, 50.0, "(a multiple of the static wheel load)")?;
+    within(
+        h,
+        "force_factor",
+        hs.force_factor,
+        1.5,
+        50.0,
+        "(a multiple of the static wheel load)",
+    )?;
     within(h, "shear_modulus", hs.shear_modulus, 1e9, 1e12, "Pa")?;
     within(h, "poisson", hs.poisson, 0.0, 0.49, "")
 }
