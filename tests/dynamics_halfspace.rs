@@ -127,14 +127,17 @@ fn p1_on_the_half_space_converges_with_the_time_step_and_the_element_size() {
     let mut fine_elements = base.clone();
     fine_elements.contact.half_space.element = 0.3e-3;
     let mut fine_positions = base.clone();
-    fine_positions.contact.half_space.position_step = 0.5e-3;
+    fine_positions.contact.half_space.position_step = 1e-3;
     let mut more_approaches = base.clone();
-    more_approaches.contact.half_space.approach_steps = 24;
+    more_approaches.contact.half_space.approach_steps = 16;
+    let mut larger_table = base.clone();
+    larger_table.contact.half_space.force_factor = 8.0;
     let rows = [
         ("Δt 1e-5 s", p1(&fine_step)),
         ("elements 0.3 mm", p1(&fine_elements)),
-        ("positions every 0.5 mm", p1(&fine_positions)),
-        ("24 approach steps", p1(&more_approaches)),
+        ("positions every 1 mm", p1(&fine_positions)),
+        ("16 approach steps", p1(&more_approaches)),
+        ("forces to 8 × static tabulated", p1(&larger_table)),
     ];
     println!(
         "new 0.6 mm flat, 120 km/h, half-space: P1 {:.2} kN (defaults)",

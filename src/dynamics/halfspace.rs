@@ -35,6 +35,12 @@ pub struct TableRange {
     pub overlaps: usize,
 }
 
+/// The tables kept, by the hash of what they were solved for.
+type Cache = VecDeque<(u64, Arc<HalfSpaceLaw>)>;
+
+/// One worker's rows: position index, F^(2/3) over the overlaps, solver iterations.
+type Rows = Vec<(usize, Vec<f64>, usize)>;
+
 /// The tabulated law.
 #[derive(Debug)]
 pub struct HalfSpaceLaw {
@@ -65,7 +71,7 @@ impl HalfSpaceLaw {
     pub fn cached(make: &MakeContact, range: &TableRange, elastic: &Elastic) -> Result<Arc<Self>, TableError> {
         let contact = make().map_err(|e| TableError(e.to_string()))?;
         let (fields, key) = fingerprint(&contact, range, elastic);
-        static CACHE: OnceLock<Mutex<VecDeque<(u64, Arc<HalfSpaceLaw>)>>> = OnceLock::new();
+        static CACHE: OnceLock<Mutex<Cache>> = OnceLock::new();
         let cache = CACHE.get_or_init(|| Mutex::new(VecDeque::new()));
         if let Some((_, law)) = cache
             .lock()
@@ -115,7 +121,7 @@ impl HalfSpaceLaw {
         let workers = rayon::current_num_threads().max(1);
         let chunk = solve_rows.len().div_ceil(workers).max(1);
         let first = Mutex::new(Some(first));
-        let blocks: Vec<Result<Vec<(usize, Vec<f64>, usize)>, TableError>> = solve_rows
+        let blocks: Vec<Result<Rows, TableError>> = solve_rows
             .par_chunks(chunk)
             .map(|block| {
                 let taken = first.lock().unwrap_or_else(|e| e.into_inner()).take();

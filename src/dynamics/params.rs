@@ -436,9 +436,9 @@ impl Default for HalfSpaceParams {
     fn default() -> Self {
         Self {
             element: 0.4e-3,
-            position_step: 1e-3,
-            approach_steps: 12,
-            force_factor: 8.0,
+            position_step: 2e-3,
+            approach_steps: 8,
+            force_factor: 4.0,
             shear_modulus: 82e9,
             poisson: 0.28,
         }

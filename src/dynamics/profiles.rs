@@ -141,7 +141,7 @@ pub fn strip_stiffness(clearance: &Clearance, g: f64, static_load: f64) -> f64 {
 }
 
 /// Rolling positions beyond each end of the flat that the half-space table covers, m: the largest patch
-/// (its semi-length at the table's largest force, about 15 mm at eight times the static load on a
+/// (its semi-length at the table's largest force, about 12 mm at four times the static load on a
 /// 460 mm wheel) must be clear of the flat at the first and last position.
 const HALF_SPACE_REACH: f64 = 0.03;
 
@@ -159,7 +159,7 @@ impl Pair {
         let deviation = || match &flat.source {
             FlatSource::None => Some(FlatDeviation::none()),
             FlatSource::Geometry(g) => Some(FlatDeviation::from_geometry(g.clone())),
-            FlatSource::Baseline(b) => FlatDeviation::from_baseline(b.clone()),
+            FlatSource::Baseline(b) => FlatDeviation::from_baseline(*b),
         };
         let Some(first) = deviation() else {
             return Err(DynamicsError::Invalid {
