@@ -11,7 +11,6 @@ use crate::dynamics::FlatSource;
 use crate::io::atomic::write_atomic;
 use crate::io::run_record::FlatRecord;
 use crate::units::{m_to_mm, mm_to_m};
-use clap::parser::ValueSource;
 use clap::{ArgMatches, Args, FromArgMatches};
 use serde::Serialize;
 use std::io::Write;
@@ -47,11 +46,7 @@ pub struct GivenFlat {
 
 impl FromArgMatches for GivenFlat {
     fn from_arg_matches(matches: &ArgMatches) -> Result<Self, clap::Error> {
-        let given = run_options::FLAT_OPTIONS
-            .iter()
-            .filter(|(id, _)| matches.value_source(id) == Some(ValueSource::CommandLine))
-            .map(|&(_, flag)| flag)
-            .collect();
+        let given = run_options::given_flat_options(matches);
         Ok(Self {
             options: FlatOptions::from_arg_matches(matches)?,
             given,

@@ -109,7 +109,7 @@ impl From<Input> for InputMode {
 }
 
 /// The flat options by their argument ids, in the order of [`FlatParams`].
-pub(crate) const FLAT_OPTIONS: [(&str, &str); 6] = [
+const FLAT_OPTIONS: [(&str, &str); 6] = [
     ("depth_mm", "--depth-mm"),
     ("alpha", "--alpha"),
     ("beta", "--beta"),
@@ -118,13 +118,18 @@ pub(crate) const FLAT_OPTIONS: [(&str, &str); 6] = [
     ("rail_radius_mm", "--rail-radius-mm"),
 ];
 
+/// The flat options given on the command line (they override the preset's), by their flags.
+pub(crate) fn given_flat_options(matches: &ArgMatches) -> Vec<&'static str> {
+    FLAT_OPTIONS
+        .iter()
+        .filter(|(id, _)| matches.value_source(id) == Some(ValueSource::CommandLine))
+        .map(|&(_, flag)| flag)
+        .collect()
+}
+
 impl FromArgMatches for RunArgs {
     fn from_arg_matches(matches: &ArgMatches) -> Result<Self, clap::Error> {
-        let given = FLAT_OPTIONS
-            .iter()
-            .filter(|(id, _)| matches.value_source(id) == Some(ValueSource::CommandLine))
-            .map(|&(_, flag)| flag)
-            .collect();
+        let given = given_flat_options(matches);
         Ok(Self {
             options: RunOptions::from_arg_matches(matches)?,
             given,
