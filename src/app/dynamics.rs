@@ -312,6 +312,10 @@ impl DynamicsWorkspace {
                 row("simulated", format!("{:.2} ms", s_to_ms(s.simulated)), "");
                 row("wall time", format!("{:.3} s", s.wall), "");
             });
+        // What the run warns of (a section beside the flat, too few rail modes) stays beside its figures.
+        for w in &s.warnings {
+            ui.colored_label(ui.visuals().warn_fg_color, format!("⚠ {w}"));
+        }
     }
 
     fn export_buttons(ui: &mut egui::Ui, session: &mut Session, what: &str, figure: impl FnOnce() -> Figure) {
