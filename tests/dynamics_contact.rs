@@ -79,6 +79,7 @@ fn the_moving_section_jumps_where_the_contact_search_jumps_and_never_lifts_more(
         following: Some((&clearance, options.tolerance)),
         follow_hertz: false,
         strips: None,
+        half_space: None,
     };
     let y0 = clearance.y(clearance.contact);
     let moving = Excitation::new(&input(InputMode::RadiusDeviation, 0.0), 0.46, Some(&across))
@@ -179,6 +180,7 @@ fn strips_on_a_quadratic_gap_follow_hertz_and_converge_with_their_width() {
             following: None,
             follow_hertz: false,
             strips: Some((&c, k)),
+            half_space: None,
         };
         let e = Excitation::new(&tiny, 0.46, Some(&across)).unwrap().unwrap();
         [0.3, 1.0, 2.0, 4.0]
