@@ -67,7 +67,6 @@ fn at_walking_speed_the_wheel_centre_drops_over_the_flat_as_in_the_quasi_static_
         WheelsetOptions {
             radius,
             back_to_back: pair.back_to_back,
-            ..WheelsetOptions::default()
         },
     )
     .unwrap();
@@ -77,7 +76,6 @@ fn at_walking_speed_the_wheel_centre_drops_over_the_flat_as_in_the_quasi_static_
             gauge: pair.gauge,
             gauge_depth: pair.gauge_depth,
             cant: pair.cant,
-            ..TrackOptions::default()
         },
     )
     .unwrap();
