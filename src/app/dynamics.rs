@@ -212,7 +212,9 @@ impl DynamicsWorkspace {
         let track = self.setup.track_params();
         if !self.receptance.busy() && self.receptance_for.as_ref() != Some(&track) {
             let t = track.clone();
+            // The band ends at the highest rail mode where a track with few modes has it below 3 kHz.
             let (from, to, n) = RECEPTANCE_HZ;
+            let to = to.min(crate::dynamics::receptance::highest_mode_hz(&t));
             self.receptance.start(ctx, move || receptance(&t, from, to, n));
             self.receptance_for = Some(track);
         }

@@ -21,8 +21,9 @@ pub const MAX_SPEED: f64 = crate::units::kmh_to_mps(600.0);
 pub const MAX_SUPPORTS: usize = 2000;
 /// Most time steps of a run (400 s simulated at 2e-5 s; minutes of computing).
 pub const MAX_STEPS: usize = 20_000_000;
-/// Most values the time histories of a run store (samples × series): 256 MB.
-pub const MAX_HISTORY_VALUES: usize = 32_000_000;
+/// Most values the time histories of a run store (samples × series): 1 GB, a long full-rate run of the
+/// full vehicle (1.3 million steps) with room to spare.
+pub const MAX_HISTORY_VALUES: usize = 128_000_000;
 /// Range of the Hertz coefficient G, m/N^(2/3): a 70 kN wheel load compresses such contacts by 0.17 µm …
 /// 17 mm (steel wheels on steel rails: about 5e-8).
 pub const HERTZ_G: (f64, f64) = (1e-10, 1e-5);
