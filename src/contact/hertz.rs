@@ -79,15 +79,9 @@ fn ratios(m: f64) -> (f64, f64) {
     ((k - e) / m, (e / (1.0 - m) - k) / m)
 }
 
-/// G, m/N^(2/3), from the relative curvatures A and B (1/m, both > 0; their order does not matter) and
-/// the combined modulus E* (Pa).
-pub fn coefficient_from_relative(a: f64, b: f64, modulus: f64) -> Result<f64, ContactError> {
-    if !(a > 0.0 && b > 0.0 && a.is_finite() && b.is_finite()) {
-        return Err(ContactError::NotHertzian { a, b });
-    }
-    let (small, large) = if a <= b { (a, b) } else { (b, a) };
-    let target = large / small;
-    // B/A as a function of m = e² rises from 1 (m = 0) without bound (m → 1); bisect in m.
+/// m = e² of Hertz's ellipse whose relative curvatures have the ratio B/A = `target` ≥ 1. B/A as a function
+/// of m rises from 1 (m = 0) without bound (m → 1); bisect in m.
+fn eccentricity_sq(target: f64) -> f64 {
     let ratio = |m: f64| {
         let (ke, ek) = ratios(m);
         ek / ke
@@ -108,10 +102,40 @@ pub fn coefficient_from_relative(a: f64, b: f64, modulus: f64) -> Result<f64, Co
     } else {
         hi = 0.0;
     }
-    let m = 0.5 * (lo + hi);
+    0.5 * (lo + hi)
+}
+
+/// The relative curvatures as (smaller, larger), checked Hertzian.
+fn ordered(a: f64, b: f64) -> Result<(f64, f64), ContactError> {
+    if !(a > 0.0 && b > 0.0 && a.is_finite() && b.is_finite()) {
+        return Err(ContactError::NotHertzian { a, b });
+    }
+    Ok(if a <= b { (a, b) } else { (b, a) })
+}
+
+/// G, m/N^(2/3), from the relative curvatures A and B (1/m, both > 0; their order does not matter) and
+/// the combined modulus E* (Pa).
+pub fn coefficient_from_relative(a: f64, b: f64, modulus: f64) -> Result<f64, ContactError> {
+    let (small, large) = ordered(a, b)?;
+    let m = eccentricity_sq(large / small);
     let (k, _) = elliptic_ke(m);
     let (ke, _) = ratios(m);
     Ok(k * (3.0 / (2.0 * PI)).powf(2.0 / 3.0) * (small / ke).powf(1.0 / 3.0) * modulus.powf(-2.0 / 3.0))
+}
+
+/// Hertz's ellipse under `load` (N) for the relative curvatures `a` along x and `b` along y (1/m) and the
+/// combined modulus E* (Pa): the semi-axes along x and y (m) and the peak pressure p0 (Pa). With δ = G·P^(2/3),
+/// δ = p0·b'·K/E* and P = (2/3)·π·a'·b'·p0 the major semi-axis is a' = 3·P·K/(2π·E*·δ), b' = a'·sqrt(1 − e²);
+/// the major axis lies along the smaller relative curvature.
+pub fn ellipse(a: f64, b: f64, modulus: f64, load: f64) -> Result<(f64, f64, f64), ContactError> {
+    let (small, large) = ordered(a, b)?;
+    let m = eccentricity_sq(large / small);
+    let (k, _) = elliptic_ke(m);
+    let delta = coefficient_from_relative(a, b, modulus)? * load.powf(2.0 / 3.0);
+    let major = 3.0 * load * k / (2.0 * PI * modulus * delta);
+    let minor = major * (1.0 - m).sqrt();
+    let p0 = 3.0 * load / (2.0 * PI * major * minor);
+    Ok(if a <= b { (major, minor, p0) } else { (minor, major, p0) })
 }
 
 /// G, m/N^(2/3), from the principal curvatures at the contact point (1/m, convex positive, as

@@ -5,9 +5,9 @@
 
 use super::pair;
 use crate::contact::halfspace::{Control, Grid};
-use crate::contact::hertz::{coefficient_from_relative, elliptic_ke};
+use crate::contact::hertz::ellipse;
 use crate::contact::rolling::{FlatDeviation, RollPoint, RollingContact, RollingError, RollingOptions, roll};
-use crate::contact::{ContactError, SearchOptions, Standard, solve};
+use crate::contact::{SearchOptions, Standard, solve};
 use crate::geometry::{FlatParams, FlatSurface};
 use crate::units::{m_to_mm, mm_to_m};
 use egui::{Color32, ColorImage, TextureHandle, TextureOptions};
@@ -46,47 +46,6 @@ pub struct HertzEllipse {
     pub lateral: f64,
     pub p0: f64,
     pub y: f64,
-}
-
-/// Hertz's ellipse under `load` (N) from the relative curvatures along x and y (1/m) and the combined
-/// modulus E* (Pa), by the equations of `contact::hertz` (Johnson §4.2): e from
-/// B/A = [(a/b)²·E(e) − K(e)] / [K(e) − E(e)] with A ≤ B and b/a = sqrt(1 − e²); δ = G·P^(2/3) from
-/// the coefficient, and δ = p0·b·K/E* with P = (2/3)·π·a·b·p0 gives a = 3·P·K/(2π·E*·δ).
-pub fn hertz_ellipse(rolling: f64, lateral: f64, modulus: f64, load: f64) -> Result<(f64, f64, f64), ContactError> {
-    let g = coefficient_from_relative(rolling, lateral, modulus)?;
-    let delta = g * load.powf(2.0 / 3.0);
-    let (small, large) = (rolling.min(lateral), rolling.max(lateral));
-    let target = large / small;
-    // B/A rises from 1 at m = e² = 0 without bound as m → 1. Below m ≈ 1e-9 the ratio is 1 to
-    // rounding (its K − E cancels): take the sphere's m = 0 there.
-    let ratio = |m: f64| {
-        let (k, e) = elliptic_ke(m);
-        (e / (1.0 - m) - k) / (k - e)
-    };
-    let (mut lo, mut hi) = (1e-9, 1.0 - 1e-15);
-    let m = if target <= ratio(lo) {
-        0.0
-    } else {
-        for _ in 0..200 {
-            let mid = 0.5 * (lo + hi);
-            if ratio(mid) < target {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        0.5 * (lo + hi)
-    };
-    let (k, _) = elliptic_ke(m);
-    let major = 3.0 * load * k / (2.0 * PI * modulus * delta);
-    let minor = major * (1.0 - m).sqrt();
-    let p0 = 3.0 * load / (2.0 * PI * major * minor);
-    // The major axis lies along the direction of the smaller relative curvature.
-    Ok(if rolling <= lateral {
-        (major, minor, p0)
-    } else {
-        (minor, major, p0)
-    })
 }
 
 /// The roll, ready to draw.
@@ -156,7 +115,7 @@ fn compute(r: &RollRequest, cancel: &AtomicBool) -> Result<Option<RollView>, Str
     let rel_rolling = 0.5 * c.wheel_rolling_curvature;
     let rel_lateral = 0.5 * (c.wheel_lateral_curvature + c.rail_lateral_curvature);
     let (rolling, lateral, p0) =
-        hertz_ellipse(rel_rolling, rel_lateral, options.elastic.contact_modulus(), load).map_err(|e| text(&e))?;
+        ellipse(rel_rolling, rel_lateral, options.elastic.contact_modulus(), load).map_err(|e| text(&e))?;
     let scale_mpa = points.iter().map(|p| p.max_pressure * 1e-6).fold(0.0, f64::max);
     Ok(Some(RollView {
         positions_mm,
@@ -531,16 +490,16 @@ mod tests {
         // The crossed cylinders, wheel R 460 mm on a rail crown R 300 mm at 100 kN, E* of steel
         // (G 82 GPa, ν 0.28): semi-axes 7.193 mm (rolling) × 5.411 mm, peak 1226.8 MPa (4-5 digits).
         let es = Elastic::from_shear(82e9, 0.28).contact_modulus();
-        let (a, b, p0) = hertz_ellipse(0.5 / 0.46, 0.5 / 0.3, es, 100e3).unwrap();
+        let (a, b, p0) = ellipse(0.5 / 0.46, 0.5 / 0.3, es, 100e3).unwrap();
         assert!((a / 7.193e-3 - 1.0).abs() < 2e-4, "{a}");
         assert!((b / 5.411e-3 - 1.0).abs() < 2e-4, "{b}");
         assert!((p0 / 1226.8e6 - 1.0).abs() < 2e-4, "{p0}");
         // Swapped curvatures swap the axes.
-        let (a2, b2, _) = hertz_ellipse(0.5 / 0.3, 0.5 / 0.46, es, 100e3).unwrap();
+        let (a2, b2, _) = ellipse(0.5 / 0.3, 0.5 / 0.46, es, 100e3).unwrap();
         assert!((a2 - b).abs() < 1e-12 && (b2 - a).abs() < 1e-12);
         // A sphere R on a plane: a = (3PR/(4E*))^(1/3) (Johnson Eq. 4.22).
         let (r, load) = (0.05, 1000.0);
-        let (a, b, _) = hertz_ellipse(0.5 / r, 0.5 / r, es, load).unwrap();
+        let (a, b, _) = ellipse(0.5 / r, 0.5 / r, es, load).unwrap();
         let exact = (3.0 * load * r / (4.0 * es)).cbrt();
         assert!(
             (a / exact - 1.0).abs() < 1e-6 && (b / exact - 1.0).abs() < 1e-6,
