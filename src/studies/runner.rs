@@ -4,7 +4,7 @@
 //! order in which points finish.
 
 use super::StudyError;
-use super::grid::{Grid, Value, Variable};
+use super::grid::{Grid, Point, Value, Variable};
 use super::point::{PointInputs, StudyBase};
 use crate::dynamics::params::ImpactPosition;
 use crate::dynamics::{Control, DynamicsError, FlatInput, RunOutput, RunSummary, Simulation, simulate};
@@ -44,18 +44,21 @@ pub struct ImpactSweep {
 }
 
 impl Study {
-    /// The key and the inputs of point `index`, as its run takes them (without running it). With an
-    /// impact sweep the impact position is the sweep's result, not this.
-    pub fn inputs(&self, index: usize) -> (String, PointInputs) {
-        let point = self.grid.point(index);
-        let assignments: Vec<_> = self
-            .grid
+    /// The axes' variables paired with the values of `point`.
+    fn assignments<'p>(&self, point: &'p Point) -> Vec<(Variable, &'p Value)> {
+        self.grid
             .axes
             .iter()
             .map(|a| a.variable)
             .zip(point.values.iter())
-            .collect();
-        (point.key(&self.grid.axes), self.base.point(&assignments).0)
+            .collect()
+    }
+
+    /// The key and the inputs of point `index`, as its run takes them (without running it). With an
+    /// impact sweep the impact position is the sweep's result, not this.
+    pub fn inputs(&self, index: usize) -> (String, PointInputs) {
+        let point = self.grid.point(index);
+        (point.key(&self.grid.axes), self.base.point(&self.assignments(&point)).0)
     }
 
     /// Refuses a grid value with which no point can be set up (an unknown model, a depth no flat
@@ -110,13 +113,7 @@ impl Study {
     /// Runs point `index`; None when the run was cancelled.
     pub fn compute(&self, index: usize, control: &Control) -> Option<PointResult> {
         let point = self.grid.point(index);
-        let assignments: Vec<_> = self
-            .grid
-            .axes
-            .iter()
-            .map(|a| a.variable)
-            .zip(point.values.iter())
-            .collect();
+        let assignments = self.assignments(&point);
         let (inputs, outcome, sweep) = evaluate(&self.base, &assignments, control)?;
         Some(PointResult {
             index,
