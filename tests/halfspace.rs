@@ -376,3 +376,49 @@ fn bad_inputs_are_typed_errors() {
         Err(HalfSpaceError::GridSize { .. })
     ));
 }
+
+#[test]
+fn a_part_solver_takes_the_coefficients_of_its_grid_and_solves_anywhere() {
+    // A 20 × 14 part of a 40 × 30 grid, moved to the sphere's centre, against a solver made for the part
+    // itself (coefficients evaluated from Love's formula).
+    let element = 0.05e-3;
+    let whole = Solver::new(Grid::new(-1e-3, -0.75e-3, element, element, 40, 30).unwrap(), &steel()).unwrap();
+    let (x0, y0) = (-0.5e-3 + 0.5 * element, -0.35e-3 + 0.5 * element);
+    let part_grid = Grid::new(x0, y0, element, element, 20, 14).unwrap();
+    let mut part = whole
+        .for_part(Grid {
+            x0: 7.0,
+            y0: -3.0,
+            ..part_grid
+        })
+        .unwrap();
+    part.move_to(x0, y0);
+    let mut own = Solver::new(part_grid, &steel()).unwrap();
+    let radius = 0.05;
+    let gap: Vec<f64> = (0..part_grid.len())
+        .map(|k| {
+            let (x, y) = (part_grid.x(k % 20), part_grid.y(k / 20));
+            (x * x + y * y) / (2.0 * radius)
+        })
+        .collect();
+    let a = part
+        .solve(&gap, Control::Approach(0.004e-3), None, &SolveOptions::default())
+        .unwrap();
+    let b = own
+        .solve(&gap, Control::Approach(0.004e-3), None, &SolveOptions::default())
+        .unwrap();
+    // The same coefficients and the same iterations: equal to round-off.
+    assert!((a.force / b.force - 1.0).abs() < 1e-12, "{} {}", a.force, b.force);
+    assert!((a.centroid.0 - b.centroid.0).abs() < 1e-12 && (a.centroid.1 - b.centroid.1).abs() < 1e-12);
+    // A part larger than its grid, or of other elements, is refused.
+    assert!(
+        whole
+            .for_part(Grid::new(0.0, 0.0, element, element, 41, 30).unwrap())
+            .is_err()
+    );
+    assert!(
+        whole
+            .for_part(Grid::new(0.0, 0.0, element, 2.0 * element, 20, 14).unwrap())
+            .is_err()
+    );
+}

@@ -2,7 +2,7 @@
 //! the CONTACT code's figures, the quasi-static wheel-centre drop against the rigid trajectory, the
 //! far field, and the split patch at a haversine's centre. Run with --nocapture for the figures.
 
-use wheelflat::contact::halfspace::{Control, steel};
+use wheelflat::contact::halfspace::{Control, SolveOptions, Solver, steel};
 use wheelflat::contact::rolling::{FlatDeviation, RollPoint, RollingContact, RollingOptions, roll};
 use wheelflat::contact::{Profile, SearchOptions, Standard, Track, TrackOptions, Wheelset, WheelsetOptions, solve};
 use wheelflat::geometry::baselines::Baseline;
@@ -293,4 +293,65 @@ fn a_deep_haversine_splits_the_patch_at_its_centre() {
     )
     .unwrap();
     assert_eq!(far.points[0].patches, 1);
+}
+
+#[test]
+fn a_prescribed_approach_solved_on_the_part_that_can_close_equals_the_whole_area_solve() {
+    // The rolling contact solves a prescribed approach only on the elements whose gap is below it; the
+    // reference here is the plain solver on the whole potential area, with coefficients of its own.
+    let (ws, track) = s1002_60e1();
+    let new_flat = Baseline::NewFlatChord {
+        depth: 0.6e-3,
+        wheel_radius: 0.46,
+    };
+    let positions: Vec<f64> = (-40..=40).map(|i| i as f64 * 1e-3).collect();
+    let mut contact = RollingContact::new(
+        &ws,
+        &track,
+        FlatDeviation::from_baseline(new_flat).unwrap(),
+        &positions,
+        400e3,
+        &options(),
+    )
+    .unwrap();
+    let grid = *contact.grid();
+    let mut whole = Solver::new(grid, &steel()).unwrap();
+    let mut gap = vec![0.0; grid.len()];
+    let mut parts = 0;
+    // Off the flat, on its edge, and at its centre (two patches on the chord's corners).
+    for x in [-0.035, -0.02, -0.012, 0.0, 0.015] {
+        let lowest = contact.gap_at(x, &mut gap);
+        for overlap in [0.02e-3, 0.08e-3, 0.2e-3] {
+            let delta = lowest + overlap;
+            let part = contact.solve_at(x, Control::Approach(delta), None).unwrap().solution;
+            let reference = whole
+                .solve(&gap, Control::Approach(delta), None, &SolveOptions::default())
+                .unwrap();
+            // Both are solved to the solver's relative residual of 1e-6: their forces agree to a few
+            // times that, their pressures to 1e-4 of the peak (the solver's documented accuracy).
+            let force = part.force / reference.force - 1.0;
+            assert!(
+                force.abs() < 1e-5,
+                "x {x} overlap {overlap}: force {} vs {}",
+                part.force,
+                reference.force
+            );
+            let worst = part
+                .pressure
+                .iter()
+                .zip(&reference.pressure)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            assert!(
+                worst < 1e-4 * reference.max_pressure,
+                "x {x} overlap {overlap}: pressure off by {worst} Pa"
+            );
+            assert_eq!(part.patches, reference.patches, "x {x} overlap {overlap}");
+            assert!((part.centroid.0 - reference.centroid.0).abs() < 1e-6, "x {x}");
+            assert!((part.centroid.1 - reference.centroid.1).abs() < 1e-6, "x {x}");
+            // Off the flat the part is much smaller than the area (else the test would not test it).
+            parts += usize::from(part.patch_length < 0.5 * grid.nx as f64 * grid.dx);
+        }
+    }
+    assert!(parts >= 6, "{parts}");
 }

@@ -19,8 +19,9 @@ use std::collections::VecDeque;
 use std::hash::{Hash, Hasher};
 use std::sync::{Arc, Mutex, OnceLock};
 
-/// Builds the flat wheel's rolling contact (one per worker: each owns its solver and buffers).
-pub type MakeContact<'a> = dyn Fn() -> Result<RollingContact, RollingError> + Sync + 'a;
+/// Builds the flat wheel's rolling contact for the given rolling positions (one per worker: each owns
+/// its solver and buffers).
+pub type MakeContact<'a> = dyn Fn(&[f64]) -> Result<RollingContact, RollingError> + Sync + 'a;
 
 /// The positions and overlaps a table covers.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -30,13 +31,23 @@ pub struct TableRange {
     pub start: f64,
     pub step: f64,
     pub positions: usize,
-    /// The largest overlap δ' tabulated, m, and the number of overlap steps up to it.
-    pub max_overlap: f64,
+    /// The largest force the table must reach, N: the overlaps go to 1.2 times the one that carries it
+    /// off the flat.
+    pub max_force: f64,
+    /// The number of overlap steps.
     pub overlaps: usize,
 }
 
-/// The tables kept, by the hash of what they were solved for.
-type Cache = VecDeque<(u64, Arc<HalfSpaceLaw>)>;
+impl TableRange {
+    /// The tabulated rolling positions, m.
+    pub fn positions(&self) -> Vec<f64> {
+        (0..self.positions).map(|i| self.start + i as f64 * self.step).collect()
+    }
+}
+
+/// A kept table: the key of its inputs (when the flat gave one), the hash of the gap fields it was
+/// solved for, and the table.
+type Cache = VecDeque<(Option<u64>, u64, Arc<HalfSpaceLaw>)>;
 
 /// One worker's rows: position index, F^(2/3) over the overlaps, solver iterations.
 type Rows = Vec<(usize, Vec<f64>, usize)>;
@@ -65,21 +76,31 @@ pub struct HalfSpaceLaw {
 pub struct TableError(pub String);
 
 impl HalfSpaceLaw {
-    /// The table over `range` for the contact `make` builds, from the cache when the same gap fields were
-    /// solved before.
-    /// `elastic`: the material the contact was made with (part of the cache key).
-    pub fn cached(make: &MakeContact, range: &TableRange, elastic: &Elastic) -> Result<Arc<Self>, TableError> {
-        let contact = make().map_err(|e| TableError(e.to_string()))?;
-        let (fields, key) = fingerprint(&contact, range, elastic);
+    /// The table over `range` for the contact `make` builds, from the cache when the same inputs or the
+    /// same gap fields were solved before.
+    /// `elastic`: the material the contact was made with; `inputs`: a hash of everything else `make`
+    /// builds from (profiles, placement, element size, the flat's fingerprint), when the flat gives one,
+    /// so that a table solved before is found without building the contact and sampling its gaps.
+    pub fn cached(
+        make: &MakeContact,
+        range: &TableRange,
+        elastic: &Elastic,
+        inputs: Option<u64>,
+    ) -> Result<Arc<Self>, TableError> {
         static CACHE: OnceLock<Mutex<Cache>> = OnceLock::new();
         let cache = CACHE.get_or_init(|| Mutex::new(VecDeque::new()));
-        if let Some((_, law)) = cache
-            .lock()
-            .unwrap_or_else(|e| e.into_inner())
-            .iter()
-            .find(|(k, _)| *k == key)
-        {
-            return Ok(law.clone());
+        let lookup = |hit: &dyn Fn(Option<u64>, u64) -> bool| {
+            let c = cache.lock().unwrap_or_else(|e| e.into_inner());
+            c.iter().find(|(i, f, _)| hit(*i, *f)).map(|(_, _, law)| law.clone())
+        };
+        let inputs = inputs.map(|i| range_hash(i, range, elastic));
+        if let Some(law) = inputs.and_then(|key| lookup(&|i, _| i == Some(key))) {
+            return Ok(law);
+        }
+        let contact = make(&range.positions()).map_err(|e| TableError(e.to_string()))?;
+        let (fields, key) = fingerprint(&contact, range, elastic);
+        if let Some(law) = lookup(&|_, f| f == key) {
+            return Ok(law);
         }
         let law = Arc::new(Self::build(make, contact, range, fields)?);
         let mut c = cache.lock().unwrap_or_else(|e| e.into_inner());
@@ -88,7 +109,7 @@ impl HalfSpaceLaw {
         if c.len() >= KEEP {
             c.pop_front();
         }
-        c.push_back((key, law.clone()));
+        c.push_back((inputs, key, law.clone()));
         Ok(law)
     }
 
@@ -101,8 +122,15 @@ impl HalfSpaceLaw {
     ) -> Result<Self, TableError> {
         let n = first.grid().len();
         let samples = range.overlaps + 1;
-        let overlap_step = range.max_overlap / range.overlaps as f64;
         let at = |i: usize| range.start + i as f64 * range.step;
+        // The overlap that carries the largest force off the flat, on an area chosen for that position alone.
+        let far_approach = make(&[range.start])
+            .and_then(|mut far| far.solve_at(range.start, Control::Load(range.max_force), None))
+            .map_err(|e| TableError(format!("off the flat under {:.0} kN: {e}", range.max_force * 1e-3)))?
+            .solution
+            .approach;
+        let max_overlap = 1.2 * far_approach;
+        let overlap_step = max_overlap / range.overlaps as f64;
         let lift: Vec<f64> = fields
             .chunks(n)
             .map(|g| g.iter().copied().fold(f64::INFINITY, f64::min))
@@ -113,8 +141,15 @@ impl HalfSpaceLaw {
                 at(i) * 1e3
             )));
         }
-        // A position whose gap equals the first one's (the flat does not reach the area there) copies its row.
-        let same_as_far: Vec<bool> = fields.chunks(n).map(|g| g == &fields[..n]).collect();
+        // A position whose gap equals the first one's wherever either can close under the largest overlap
+        // (the flat does not reach the contact there) copies its row: no other element carries pressure.
+        let reach = lift[0] + max_overlap;
+        let far = &fields[..n];
+        let same_as_far: Vec<bool> = fields
+            .chunks(n)
+            .zip(&lift)
+            .map(|(g, &l)| l == lift[0] && g.iter().zip(far).all(|(a, b)| a == b || a.min(*b) >= reach))
+            .collect();
         let solve_rows: Vec<usize> = (0..range.positions).filter(|&i| i == 0 || !same_as_far[i]).collect();
         // Positions in parallel, each worker with its own contact; along the overlaps and from one position
         // to the next each solve starts from the previous pressure field.
@@ -127,7 +162,7 @@ impl HalfSpaceLaw {
                 let taken = first.lock().unwrap_or_else(|e| e.into_inner()).take();
                 let mut contact = match taken {
                     Some(c) => c,
-                    None => make().map_err(|e| TableError(e.to_string()))?,
+                    None => make(&range.positions()).map_err(|e| TableError(e.to_string()))?,
                 };
                 let mut warm: Vec<Option<Vec<f64>>> = vec![None; samples];
                 let mut rows = Vec::with_capacity(block.len());
@@ -280,6 +315,17 @@ impl HalfSpaceLaw {
     }
 }
 
+/// `inputs` with everything else a table depends on: its range and the material.
+fn range_hash(inputs: u64, range: &TableRange, elastic: &Elastic) -> u64 {
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    inputs.hash(&mut h);
+    for v in [range.start, range.step, range.max_force, elastic.young, elastic.poisson] {
+        v.to_bits().hash(&mut h);
+    }
+    (range.positions, range.overlaps).hash(&mut h);
+    h.finish()
+}
+
 /// The gap fields of every position and a hash of them with everything else the table depends on.
 fn fingerprint(contact: &RollingContact, range: &TableRange, elastic: &Elastic) -> (Vec<f64>, u64) {
     let g = *contact.grid();
@@ -298,7 +344,7 @@ fn fingerprint(contact: &RollingContact, range: &TableRange, elastic: &Elastic) 
         elastic.poisson,
         range.start,
         range.step,
-        range.max_overlap,
+        range.max_force,
     ] {
         v.to_bits().hash(&mut h);
     }

@@ -8,12 +8,13 @@ use super::excitation::{FlatInput, FlatSource};
 use super::halfspace::{HalfSpaceLaw, TableRange};
 use super::params::{HalfSpaceParams, ProfilePair, Side};
 use crate::contact::format::{ReadOptions, load};
-use crate::contact::halfspace::{Control, SolveOptions};
+use crate::contact::halfspace::SolveOptions;
 use crate::contact::hertz::{Elastic, coefficient};
 use crate::contact::lateral::Clearance;
 use crate::contact::rolling::{FlatDeviation, RollingContact, RollingError, RollingOptions};
 use crate::contact::{ProfileKind, SearchOptions, Track, TrackOptions, Wheelset, WheelsetOptions, solve};
 use crate::files;
+use crate::geometry::debug_hash;
 use std::sync::Arc;
 
 /// Lateral resolution of the section that follows the contact point, m.
@@ -173,36 +174,33 @@ impl Pair {
         let half = first.half_length;
         let (start, end) = (-half - HALF_SPACE_REACH, half + HALF_SPACE_REACH);
         let positions = ((end - start) / params.position_step).ceil() as usize + 1;
-        let xs: Vec<f64> = (0..positions)
-            .map(|i| start + i as f64 * params.position_step)
-            .collect();
-        let max_force = params.force_factor * static_load;
         let options = RollingOptions {
             element: params.element,
             elastic,
             lateral: self.lateral,
             solve: SolveOptions::default(),
         };
-        let table_error = |e: &dyn std::fmt::Display| contact_error("contact.half_space", e);
+        let max_force = params.force_factor * static_load;
         // The potential area is chosen for half again the largest force, so the table's largest overlaps
         // stay inside it over the flat too.
-        let make = || -> Result<RollingContact, RollingError> {
+        let make = |xs: &[f64]| -> Result<RollingContact, RollingError> {
             let flat = deviation().unwrap_or_else(FlatDeviation::none);
-            RollingContact::new(&self.wheelset, &self.track, flat, &xs, 1.5 * max_force, &options)
+            RollingContact::new(&self.wheelset, &self.track, flat, xs, 1.5 * max_force, &options)
         };
-        let mut far = make().map_err(|e| table_error(&e))?;
-        let approach = far
-            .solve_at(start, Control::Load(max_force), None)
-            .map_err(|e| table_error(&e))?
-            .solution
-            .approach;
         let range = TableRange {
             start,
             step: params.position_step,
             positions,
-            max_overlap: 1.2 * approach,
+            max_force,
             overlaps: params.approach_steps,
         };
-        HalfSpaceLaw::cached(&make, &range, &elastic).map_err(|e| table_error(&e))
+        // The inputs' key: the flat's fingerprint and everything `make` reads besides it.
+        let flat_key = match &flat.source {
+            FlatSource::None => Some(0),
+            FlatSource::Geometry(g) => g.fingerprint(),
+            FlatSource::Baseline(b) => Some(debug_hash(b)),
+        };
+        let inputs = flat_key.map(|f| debug_hash(&(f, &self.wheelset, &self.track, self.lateral, params)));
+        HalfSpaceLaw::cached(&make, &range, &elastic, inputs).map_err(|e| contact_error("contact.half_space", &e))
     }
 }

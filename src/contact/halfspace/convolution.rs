@@ -1,6 +1,7 @@
 //! DC-FFT (Liu, Wang & Liu, Wear 243, 2000): the discrete convolution u = C * p of a real field on
-//! nx × ny elements with the influence coefficients, by FFT on the zero-padded 2nx × 2ny domain, so
-//! the cyclic convolution equals the linear one on the original elements.
+//! nx × ny elements with the influence coefficients, by FFT on a zero-padded domain of at least
+//! 2nx × 2ny, so the cyclic convolution equals the linear one on the original elements. The padded
+//! sides are the next lengths with no prime factor above 5, which the FFT does fastest.
 //!
 //! Both fields are real and the kernel is even, so the work is halved twice over: two real rows go
 //! through one complex FFT (split by Hermitian symmetry), only the nx + 1 non-negative x frequencies
@@ -14,15 +15,16 @@ use std::sync::Arc;
 pub(crate) struct Convolver {
     nx: usize,
     ny: usize,
-    /// Padded lengths 2nx, 2ny.
+    /// Padded lengths (px even, ≥ 2nx; py ≥ 2ny) and the x frequencies kept, px/2 + 1.
     px: usize,
     py: usize,
+    kx: usize,
     row_forward: Arc<dyn Fft<f64>>,
     row_inverse: Arc<dyn Fft<f64>>,
     column_forward: Arc<dyn Fft<f64>>,
     column_inverse: Arc<dyn Fft<f64>>,
     /// The kernel's spectrum (real: the padded kernel is even), scaled by 1/(px·py), column-major
-    /// over the nx + 1 kept x frequencies: index k·py + m.
+    /// over the kx kept x frequencies: index k·py + m.
     kernel: Vec<f64>,
     /// The kernel itself, (2nx − 1) × (2ny − 1), offset (di, dj) at (di + nx − 1) + (dj + ny − 1)·(2nx − 1),
     /// for the direct update of a few changed elements.
@@ -36,9 +38,16 @@ pub(crate) struct Convolver {
 }
 
 impl Convolver {
-    /// `coefficient(di, dj)`: the influence of an element on one offset by (di, dj) elements.
+    /// `coefficient(di, dj)`: the influence of an element on one offset by (di, dj) elements, even in
+    /// both (it is asked only for di, dj ≥ 0).
     pub(crate) fn new(nx: usize, ny: usize, coefficient: impl Fn(i64, i64) -> f64) -> Convolver {
-        let (px, py) = (2 * nx, 2 * ny);
+        let quadrant: Vec<f64> = (0..ny)
+            .flat_map(|dj| (0..nx).map(move |di| (di, dj)))
+            .map(|(di, dj)| coefficient(di as i64, dj as i64))
+            .collect();
+        let coefficient = |di: i64, dj: i64| quadrant[dj.unsigned_abs() as usize * nx + di.unsigned_abs() as usize];
+        let (px, py) = (2 * smooth(nx), smooth(2 * ny));
+        let kx = px / 2 + 1;
         let mut planner = FftPlanner::<f64>::new();
         let row_forward = planner.plan_fft_forward(px);
         let row_inverse = planner.plan_fft_inverse(px);
@@ -54,30 +63,31 @@ impl Convolver {
             ny,
             px,
             py,
+            kx,
             row_forward,
             row_inverse,
             column_forward,
             column_inverse,
-            kernel: vec![0.0; (nx + 1) * py],
+            kernel: vec![0.0; kx * py],
             direct: Vec::with_capacity((px - 1) * (py - 1)),
-            spectrum: vec![Complex::new(0.0, 0.0); (nx + 1) * py],
+            spectrum: vec![Complex::new(0.0, 0.0); kx * py],
             row: vec![Complex::new(0.0, 0.0); px],
             scratch: vec![Complex::new(0.0, 0.0); scratch_len],
             count: 0,
         };
-        // The kernel wrapped onto the padded domain: offset d at index d mod 2n; the offsets ±n are
-        // never used by the original elements and stay 0.
+        // The kernel wrapped onto the padded domain: offset d at index d mod p; the indices between
+        // the offsets n − 1 and p − (n − 1) are never used by the original elements and stay 0.
         let mut padded = vec![0.0; px * py];
-        let wrap = |d: usize, n: usize| -> Option<i64> {
+        let wrap = |d: usize, n: usize, p: usize| -> Option<i64> {
             match d {
                 d if d < n => Some(d as i64),
-                d if d > n => Some(d as i64 - 2 * n as i64),
+                d if d > p - n => Some(d as i64 - p as i64),
                 _ => None,
             }
         };
         for m in 0..py {
             for k in 0..px {
-                if let (Some(di), Some(dj)) = (wrap(k, nx), wrap(m, ny)) {
+                if let (Some(di), Some(dj)) = (wrap(k, nx, px), wrap(m, ny, py)) {
                     padded[m * px + k] = coefficient(di, dj);
                 }
             }
@@ -95,7 +105,13 @@ impl Convolver {
         conv
     }
 
-    /// (2nx, 2ny): the size of each FFT pass.
+    /// The influence of an element on one offset by (di, dj) elements, |di| < nx, |dj| < ny.
+    pub(crate) fn coefficient(&self, di: i64, dj: i64) -> f64 {
+        let (nx, ny) = (self.nx as i64, self.ny as i64);
+        self.direct[((di + nx - 1) + (dj + ny - 1) * (2 * nx - 1)) as usize]
+    }
+
+    /// (px, py): the size of each FFT pass.
     pub(crate) fn fft_size(&self) -> (usize, usize) {
         (self.px, self.py)
     }
@@ -124,10 +140,10 @@ impl Convolver {
         }
     }
 
-    /// The half spectrum (x frequencies 0..=nx, all y frequencies) of a real field of `rows` rows of
+    /// The half spectrum (x frequencies 0..kx, all y frequencies) of a real field of `rows` rows of
     /// `width` values (row-major), zero-padded to px × py.
     fn forward(&mut self, field: &[f64], width: usize, rows: usize) {
-        let (px, py, nx) = (self.px, self.py, self.nx);
+        let (px, py, kx) = (self.px, self.py, self.kx);
         for j in (0..rows).step_by(2) {
             let second = j + 1 < rows;
             let a = &field[j * width..(j + 1) * width];
@@ -141,7 +157,7 @@ impl Convolver {
                 *z = Complex::new(re, im);
             }
             self.row_forward.process_with_scratch(&mut self.row, &mut self.scratch);
-            for k in 0..=nx {
+            for k in 0..kx {
                 let zk = self.row[k];
                 let zn = self.row[(px - k) % px].conj();
                 // Rows a (real part) and b (imaginary part): A = (Z_k + conj Z_−k)/2,
@@ -153,7 +169,7 @@ impl Convolver {
                 }
             }
         }
-        for k in 0..=nx {
+        for k in 0..kx {
             self.spectrum[k * py + rows..(k + 1) * py].fill(Complex::new(0.0, 0.0));
         }
         self.column_forward
@@ -163,13 +179,14 @@ impl Convolver {
     /// The first ny rows (nx values each) of the real field whose half spectrum is in `spectrum`.
     fn inverse(&mut self, out: &mut [f64]) {
         let (px, py, nx, ny) = (self.px, self.py, self.nx, self.ny);
+        let half = px / 2;
         self.column_inverse
             .process_with_scratch(&mut self.spectrum, &mut self.scratch);
         for j in (0..ny).step_by(2) {
             let second = j + 1 < ny;
-            // Each real row's x spectrum is Hermitian: the bins above nx are conjugates.
+            // Each real row's x spectrum is Hermitian: the bins above px/2 are conjugates.
             for k in 0..px {
-                let (kk, conj) = if k <= nx { (k, false) } else { (px - k, true) };
+                let (kk, conj) = if k <= half { (k, false) } else { (px - k, true) };
                 let mut a = self.spectrum[kk * py + j];
                 let mut b = if second {
                     self.spectrum[kk * py + j + 1]
@@ -194,6 +211,21 @@ impl Convolver {
     }
 }
 
+/// The smallest n' ≥ n with no prime factor above 5.
+fn smooth(n: usize) -> usize {
+    (n.max(1)..)
+        .find(|&m| {
+            let mut r = m;
+            for f in [2, 3, 5] {
+                while r % f == 0 {
+                    r /= f;
+                }
+            }
+            r == 1
+        })
+        .unwrap_or(n)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -202,7 +234,7 @@ mod tests {
     fn equals_the_direct_sum_for_odd_and_even_sizes() {
         // An arbitrary uneven kernel (even in both offsets, as the influence coefficients are).
         let kernel = |di: i64, dj: i64| 1.0 / (1.0 + (di * di) as f64 + 0.7 * (dj * dj) as f64).sqrt();
-        for (nx, ny) in [(5, 4), (4, 7), (1, 3), (6, 1)] {
+        for (nx, ny) in [(5, 4), (4, 7), (1, 3), (6, 1), (7, 11), (29, 13)] {
             let mut conv = Convolver::new(nx, ny, kernel);
             let field: Vec<f64> = (0..nx * ny).map(|n| ((n * 37 % 11) as f64) - 3.0).collect();
             let mut out = vec![0.0; nx * ny];

@@ -75,6 +75,14 @@ pub enum HalfSpaceError {
     BadLoad { value: f64 },
     #[error("the prescribed approach is {value} m; it must be finite")]
     BadApproach { value: f64 },
+    #[error(
+        "a part of {}×{} elements of {}×{} m is not within a grid of {}×{} elements of {}×{} m",
+        part.0, part.1, part.2, part.3, grid.0, grid.1, grid.2, grid.3
+    )]
+    NotAPart {
+        part: (usize, usize, f64, f64),
+        grid: (usize, usize, f64, f64),
+    },
     #[error("no element of the grid can touch (every gap is infinite), so no load can be carried")]
     NothingToTouch,
     #[error(

@@ -108,8 +108,35 @@ impl Solver {
         let convolver = Convolver::new(grid.nx, grid.ny, |di, dj| {
             influence::coefficient(di, dj, dx, dy, modulus)
         });
+        Ok(Self::with_convolver(grid, convolver))
+    }
+
+    /// A solver for `part`, a grid of this one's element size and at most its extent in each direction
+    /// (anywhere): the influence coefficients depend only on the offsets between elements, so they are
+    /// taken from this solver's instead of being evaluated again.
+    pub fn for_part(&self, part: Grid) -> Result<Solver, HalfSpaceError> {
+        let part = Grid::new(part.x0, part.y0, part.dx, part.dy, part.nx, part.ny)?;
+        let g = &self.grid;
+        if part.dx != g.dx || part.dy != g.dy || part.nx > g.nx || part.ny > g.ny {
+            return Err(HalfSpaceError::NotAPart {
+                part: (part.nx, part.ny, part.dx, part.dy),
+                grid: (g.nx, g.ny, g.dx, g.dy),
+            });
+        }
+        let convolver = Convolver::new(part.nx, part.ny, |di, dj| self.convolver.coefficient(di, dj));
+        Ok(Self::with_convolver(part, convolver))
+    }
+
+    /// Moves the grid so that its first element's centre is at (x0, y0), m: the coefficients do not
+    /// change with the place (a part of a larger area solved wherever the contact is).
+    pub fn move_to(&mut self, x0: f64, y0: f64) {
+        self.grid.x0 = x0;
+        self.grid.y0 = y0;
+    }
+
+    fn with_convolver(grid: Grid, convolver: Convolver) -> Solver {
         let n = grid.len();
-        Ok(Solver {
+        Solver {
             grid,
             convolver,
             p: vec![0.0; n],
@@ -120,7 +147,7 @@ impl Solver {
             seen: vec![false; n],
             stack: Vec::with_capacity(n),
             changed: Vec::with_capacity(n),
-        })
+        }
     }
 
     pub fn grid(&self) -> &Grid {

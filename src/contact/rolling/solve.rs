@@ -7,6 +7,8 @@ use super::super::{ContactError, check_range};
 use super::FlatDeviation;
 use super::gap::{Sections, Window, check_element, choose_window, fill_gap};
 use serde::Serialize;
+use std::collections::HashMap;
+use std::collections::hash_map::Entry;
 
 /// What can go wrong in a rolling contact; each message names the value and its allowed range.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -70,7 +72,20 @@ pub struct RollingContact {
     /// The range of positions and the load the area was chosen for (for the error that says so).
     range: (f64, f64, f64),
     gap: Vec<f64>,
+    /// The rolling position `gap` was filled for (several solves at one position share it).
+    gap_position: Option<f64>,
+    lowest_gap: f64,
+    /// Solvers for the parts of the area solved under a prescribed approach, by size.
+    parts: HashMap<(usize, usize), Solver>,
+    part_gap: Vec<f64>,
+    part_warm: Vec<f64>,
 }
+
+/// A part's sides are rounded up to a multiple of this many elements, so that a table's solves share a
+/// few part solvers.
+const PART_ROUNDING: usize = 8;
+/// A part larger than this fraction of the area is solved on the whole area.
+const PART_LARGEST: f64 = 0.6;
 
 /// One solve at a rolling position.
 #[derive(Debug, Clone)]
@@ -176,6 +191,11 @@ impl RollingContact {
             solve_options: options.solve.clone(),
             range: (lo, hi, max_load),
             gap: vec![0.0; window.nx * window.ny],
+            gap_position: None,
+            lowest_gap: f64::INFINITY,
+            parts: HashMap::new(),
+            part_gap: Vec::new(),
+            part_warm: Vec::new(),
         })
     }
 
@@ -202,8 +222,15 @@ impl RollingContact {
     ) -> Result<RollingSolution, RollingError> {
         check_range("rolling position", x, -1.0, 1.0, "−1 … 1 m")?;
         let mut gap = std::mem::take(&mut self.gap);
-        let lowest = self.gap_at(x, &mut gap);
-        let solved = self.solver.solve(&gap, control, warm, &self.solve_options);
+        if self.gap_position != Some(x) {
+            self.lowest_gap = self.gap_at(x, &mut gap);
+            self.gap_position = Some(x);
+        }
+        let lowest = self.lowest_gap;
+        let solved = match control {
+            Control::Approach(d) => self.solve_on_part(&gap, d, warm),
+            Control::Load(_) => self.solver.solve(&gap, control, warm, &self.solve_options),
+        };
         self.gap = gap;
         let solution = solved?;
         if touches_edge(self.grid(), &solution.pressure) {
@@ -220,6 +247,65 @@ impl RollingContact {
             lowest_gap: lowest,
             solution,
         })
+    }
+}
+
+impl RollingContact {
+    /// The solve under the approach δ on the smallest part of the area that holds every element with a
+    /// gap below δ: no other element can carry pressure (there the surfaces would have to overlap by
+    /// more than δ less their elastic displacement, which is positive), so the answer is the whole
+    /// area's at a fraction of its work. The solution is given on the whole area.
+    fn solve_on_part(&mut self, gap: &[f64], delta: f64, warm: Option<&[f64]>) -> Result<Solution, HalfSpaceError> {
+        let grid = *self.solver.grid();
+        let (nx, ny) = (grid.nx, grid.ny);
+        let (mut i_lo, mut i_hi, mut j_lo, mut j_hi) = (usize::MAX, 0, usize::MAX, 0);
+        for (j, row) in gap.chunks_exact(nx).enumerate() {
+            for (i, &h) in row.iter().enumerate() {
+                if h < delta {
+                    (i_lo, i_hi, j_lo, j_hi) = (i_lo.min(i), i_hi.max(i), j_lo.min(j), j_hi.max(j));
+                }
+            }
+        }
+        let round = |n: usize, most: usize| n.div_ceil(PART_ROUNDING).saturating_mul(PART_ROUNDING).min(most);
+        let (px, py) = if i_lo == usize::MAX {
+            (nx, ny)
+        } else {
+            (round(i_hi - i_lo + 1, nx), round(j_hi - j_lo + 1, ny))
+        };
+        if (px * py) as f64 > PART_LARGEST * (nx * ny) as f64 {
+            return self
+                .solver
+                .solve(gap, Control::Approach(delta), warm, &self.solve_options);
+        }
+        // The rounded part kept inside the area.
+        let (i0, j0) = (i_lo.min(nx - px), j_lo.min(ny - py));
+        let take = |from: &[f64], to: &mut Vec<f64>| {
+            to.clear();
+            for j in j0..j0 + py {
+                to.extend_from_slice(&from[j * nx + i0..j * nx + i0 + px]);
+            }
+        };
+        take(gap, &mut self.part_gap);
+        if let Some(w) = warm {
+            take(w, &mut self.part_warm);
+        }
+        let (x0, y0) = (grid.x(i0), grid.y(j0));
+        let solver = match self.parts.entry((px, py)) {
+            Entry::Occupied(e) => e.into_mut(),
+            Entry::Vacant(e) => {
+                let part = Grid::new(x0, y0, grid.dx, grid.dy, px, py)?;
+                e.insert(self.solver.for_part(part)?)
+            }
+        };
+        solver.move_to(x0, y0);
+        let part_warm = warm.map(|_| self.part_warm.as_slice());
+        let mut solution = solver.solve(&self.part_gap, Control::Approach(delta), part_warm, &self.solve_options)?;
+        let mut pressure = vec![0.0; nx * ny];
+        for (j, row) in solution.pressure.chunks_exact(px).enumerate() {
+            pressure[(j0 + j) * nx + i0..(j0 + j) * nx + i0 + px].copy_from_slice(row);
+        }
+        solution.pressure = pressure;
+        Ok(solution)
     }
 }
 
