@@ -70,7 +70,8 @@ fn simulate_reports_every_field_finite() {
     assert_eq!(inputs.wheelflat_version, env!("CARGO_PKG_VERSION"));
     assert_eq!((inputs.speed_kmh, inputs.section_mm), (120.0, 0.0));
     assert_eq!(v["inputs"]["flat"]["source"], "model");
-    assert_eq!(v["inputs"]["input"], "radius-deviation");
+    // The default input: the wheel-centre trajectory (README, "Which input to use").
+    assert_eq!(v["inputs"]["input"], "trajectory");
 }
 
 #[test]

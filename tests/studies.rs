@@ -4,7 +4,7 @@
 mod support;
 
 use std::sync::atomic::{AtomicUsize, Ordering};
-use wheelflat::dynamics::{Control, simulate};
+use wheelflat::dynamics::{Control, InputMode, simulate};
 use wheelflat::io::preset::Preset;
 use wheelflat::io::run_record::{FlatRecord, RunInputs};
 use wheelflat::io::study_file::{Row, StudyDefinition, StudyTable, StudyWriter};
@@ -148,6 +148,9 @@ fn the_new_flat_peaks_at_a_lower_speed_than_the_worn_one() {
         Axis::parse("model=new,edge-worn").unwrap(),
     ])
     .unwrap();
+    // The paper's finding is made with its input, the radius deviation (on the half-space the ranking
+    // reverses above 100 km/h: README, "Which input to use").
+    study.base.mode = InputMode::RadiusDeviation;
     let all: Vec<usize> = (0..study.grid.len()).collect();
     let mut p1 = vec![f64::NAN; all.len()];
     run_points(&study, &all, None, &Control::default(), &Progress::default(), |r| {

@@ -55,7 +55,7 @@ pub struct RunOptions {
     /// paper's), the wheel centre's trajectory over a rigid rail from the geometry, or a normal contact
     /// spread over strips across the tread, each with its own section's radius deviation, or the
     /// non-Hertzian normal contact on the elastic half-space over the whole patch.
-    #[arg(long, value_enum, default_value_t = Input::RadiusDeviation)]
+    #[arg(long, value_enum, default_value_t = Input::Trajectory)]
     pub input: Input,
     /// Where the wheel lands: support, midspan, or a fraction of the span after a support (0 … 1);
     /// default the preset's run.impact_at.

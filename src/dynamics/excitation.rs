@@ -26,11 +26,14 @@ use crate::units::m_to_mm;
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
+/// How the flat enters the contact. The default is the wheel-centre trajectory: within 4–17 % of the
+/// half-space reference on the shipped flats, always on the high side, at the cost of a Hertz run (the
+/// README's table); the paper's radius deviation is up to twice the reference over a sharp flat.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum InputMode {
-    #[default]
     RadiusDeviation,
+    #[default]
     Trajectory,
     MultiStrip,
     HalfSpace,

@@ -94,7 +94,15 @@ impl HalfSpaceLaw {
             c.iter().find(|(i, f, _)| hit(*i, *f)).map(|(_, _, law)| law.clone())
         };
         let inputs = inputs.map(|i| range_hash(i, range, elastic));
-        if let Some(law) = inputs.and_then(|key| lookup(&|i, _| i == Some(key))) {
+        let by_inputs = || inputs.and_then(|key| lookup(&|i, _| i == Some(key)));
+        if let Some(law) = by_inputs() {
+            return Ok(law);
+        }
+        // One table is built at a time (its solves are parallel): the points of a curve that start
+        // together wait for the first one's table instead of each building it.
+        static BUILDING: Mutex<()> = Mutex::new(());
+        let _building = BUILDING.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(law) = by_inputs() {
             return Ok(law);
         }
         let contact = make(&range.positions()).map_err(|e| TableError(e.to_string()))?;

@@ -95,7 +95,7 @@ impl Default for Setup {
             vehicle: VehicleKind::Full,
             speed_kmh: 100.0,
             flat: FlatChoice::Current,
-            mode: InputMode::RadiusDeviation,
+            mode: InputMode::default(),
             impact: ImpactChoice::Midspan,
             impact_fraction: 0.25,
             lateral_mm: 0.0,

@@ -203,6 +203,11 @@ impl RollingContact {
         self.solver.grid()
     }
 
+    /// The padded FFT size of a solve on the whole area.
+    pub fn fft_size(&self) -> (usize, usize) {
+        self.solver.fft_size()
+    }
+
     pub fn flat(&self) -> &FlatDeviation {
         &self.flat
     }
