@@ -17,3 +17,4 @@ pub mod numerics;
 pub mod reconstruction;
 pub mod studies;
 pub mod units;
+pub mod worker;

@@ -18,7 +18,7 @@ use wheelflat::studies::live::{LiveFigures, LiveRunner};
 type App = Harness<'static, WheelflatApp>;
 
 fn runner(h: &App) -> &LiveRunner {
-    h.state().session.live.as_ref().expect("the live panel is on screen")
+    h.state().live_runner().expect("the live panel is on screen")
 }
 
 /// Steps until `done` holds (the figures are computed on real threads).

@@ -55,7 +55,7 @@ fn assert_shows_the_flat(pixel: &dyn Fn(u32, u32) -> Rgba, width: u32, height: u
 fn the_3d_view_draws_the_mesh_and_exports_it() {
     let mut h = explorer(true);
     let image = h.render().expect("render");
-    let rect = h.state().session.view_rect.expect("the Flat tab shows the 3D view");
+    let rect = h.state().view_rect().expect("the Flat tab shows the 3D view");
     let ppp = image.width() as f32 / 1400.0;
     let (x0, y0) = ((rect.min.x * ppp) as u32, (rect.min.y * ppp) as u32);
     let (w, hgt) = ((rect.width() * ppp) as u32, (rect.height() * ppp) as u32);
@@ -77,7 +77,7 @@ fn the_3d_view_draws_the_mesh_and_exports_it() {
     let mut reader = decoder.read_info().unwrap();
     let mut buf = vec![0; reader.output_buffer_size().unwrap()];
     let info = reader.next_frame(&mut buf).unwrap();
-    let rect = h.state().session.view_rect.unwrap();
+    let rect = h.state().view_rect().unwrap();
     assert!(
         (info.width as f32 - rect.width() * ppp).abs() <= 2.0,
         "{} vs {}",

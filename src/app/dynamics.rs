@@ -4,92 +4,29 @@
 //! receptance. Plots export as PNG, SVG or CSV, the histories as a run CSV with the run's record.
 
 mod animation;
+mod finished;
 mod plots;
 mod setup;
 
-use super::Workspace;
+use super::command::Command;
 use super::export::export_figure;
-use super::jobs::{Outcome, Task};
-use super::run_request::RunRequest;
+use super::jobs::{Outcome, Worker, waker};
+use super::run_request::{RunRequest, RunSetup};
 use super::session::{Level, Session};
-use crate::dynamics::{
-    DynamicsError, FlatInput, FlatSource, Receptance, RunOutput, Simulation, TrackParams, receptance, simulate,
-};
+use super::workspace::Workspace;
+use crate::dynamics::{DynamicsError, Receptance, RunOutput, TrackParams, receptance, simulate};
 use crate::io::figure::{Figure, FigureFormat};
 use crate::io::run_export::write_run_csv;
-use crate::io::run_record::RunInputs;
 use crate::units::{kmh_to_mps, ms_to_s, n_to_kn, s_to_ms, s_to_us};
 use animation::{Animation, sample_at};
 use egui::RichText;
+use finished::{Finished, Started};
 pub use setup::FlatChoice;
 use setup::Setup;
-use std::f64::consts::PI;
 use std::path::PathBuf;
-use std::sync::Arc;
 
-/// Samples of the tread's radius deviation kept for drawing the wheel (about 0.7 mm apart on a
-/// 460 mm wheel).
-const TREAD_SAMPLES: usize = 4096;
 /// Band and resolution of the receptance plot.
 const RECEPTANCE_HZ: (f64, f64, usize) = (20.0, 3000.0, 150);
-
-/// A finished run with what it was run from.
-pub struct Finished {
-    pub sim: Simulation,
-    pub description: String,
-    /// What the run was made from, for its CSV.
-    pub inputs: Arc<RunInputs>,
-    pub output: Arc<RunOutput>,
-    /// Radius deviation of the flat's section around the whole tread at equal angles, starting half a
-    /// turn before the flat centre, m.
-    pub tread: Vec<f64>,
-    /// The largest of `tread`, m.
-    pub tread_depth: f64,
-}
-
-impl Finished {
-    fn new(started: Started, output: RunOutput) -> Self {
-        let Started {
-            sim,
-            flat,
-            description,
-            inputs,
-        } = started;
-        let radius = sim.vehicle.wheel_radius;
-        let tread: Vec<f64> = (0..TREAD_SAMPLES)
-            .map(|k| {
-                let s = radius * (2.0 * PI * k as f64 / TREAD_SAMPLES as f64 - PI);
-                match &flat.source {
-                    FlatSource::None => 0.0,
-                    FlatSource::Geometry(g) => g.deviation(s, flat.lateral_offset),
-                    FlatSource::Baseline(b) => b.value(s),
-                }
-            })
-            .collect();
-        let tread_depth = tread.iter().copied().fold(0.0, f64::max);
-        Self {
-            sim,
-            description,
-            inputs: Arc::new(inputs),
-            output: Arc::new(output),
-            tread,
-            tread_depth,
-        }
-    }
-
-    /// Index of the flat wheel in the histories.
-    pub fn flat_wheel(&self) -> usize {
-        2 * self.sim.run.flat_wheelset + self.sim.run.flat_side.index()
-    }
-}
-
-/// What a run was started from.
-struct Started {
-    sim: Simulation,
-    flat: FlatInput,
-    description: String,
-    inputs: RunInputs,
-}
 
 #[derive(Debug, Clone, PartialEq)]
 enum Status {
@@ -104,31 +41,34 @@ type RunResult = Result<RunOutput, DynamicsError>;
 
 pub struct DynamicsWorkspace {
     setup: Setup,
-    run: Task<RunResult>,
+    run: Worker<RunResult>,
     /// What the running computation was started from.
     pending: Option<Started>,
     last: Option<Finished>,
     status: Status,
-    receptance: Task<Result<Receptance, DynamicsError>>,
+    receptance: Worker<Result<Receptance, DynamicsError>>,
     /// The track of the receptance being computed or last computed.
     receptance_for: Option<TrackParams>,
     /// The last receptance, with its track's name.
     receptance_result: Option<(String, Result<Receptance, String>)>,
     animation: Animation,
+    /// The set-up last sent to the app (the live figures follow it).
+    shared: Option<RunSetup>,
 }
 
 impl Default for DynamicsWorkspace {
     fn default() -> Self {
         Self {
             setup: Setup::default(),
-            run: Task::default(),
+            run: Worker::new("the dynamics run"),
             pending: None,
             last: None,
             status: Status::Idle,
-            receptance: Task::default(),
+            receptance: Worker::new("the receptance"),
             receptance_for: None,
             receptance_result: None,
             animation: Animation::default(),
+            shared: None,
         }
     }
 }
@@ -142,7 +82,7 @@ impl DynamicsWorkspace {
         let speed = kmh_to_mps(self.setup.speed_kmh);
         let (s, f) = (sim.clone(), flat.clone());
         self.run
-            .start_controlled(ctx, move |control| simulate(&s, &f, speed, control));
+            .start(waker(ctx), move |control| simulate(&s, &f, speed, control));
         self.pending = Some(Started {
             inputs: self.setup.record(&session.params, &sim),
             sim,
@@ -165,6 +105,15 @@ impl DynamicsWorkspace {
                 Level::Warning,
                 "the run's vehicle or track is not the Dynamics tab's; it runs on the closest set-up",
             );
+        }
+    }
+
+    /// Sends the set-up to the app when it changed since it was last sent.
+    fn share(&mut self, session: &mut Session) {
+        let setup = self.setup.run_setup();
+        if self.shared.as_ref() != Some(&setup) {
+            session.commands.send(Command::RunSetupChanged(setup.clone()));
+            self.shared = Some(setup);
         }
     }
 
@@ -215,7 +164,7 @@ impl DynamicsWorkspace {
             // The band ends at the highest rail mode where a track with few modes has it below 3 kHz.
             let (from, to, n) = RECEPTANCE_HZ;
             let to = to.min(crate::dynamics::receptance::highest_mode_hz(&t));
-            self.receptance.start(ctx, move || receptance(&t, from, to, n));
+            self.receptance.start(waker(ctx), move |_| receptance(&t, from, to, n));
             self.receptance_for = Some(track);
         }
     }
@@ -435,14 +384,18 @@ impl Workspace for DynamicsWorkspace {
         "Dynamics"
     }
 
-    fn sync(&mut self, ctx: &egui::Context, session: &mut Session) -> bool {
+    fn sync(&mut self, _ctx: &egui::Context, session: &mut Session) {
         self.setup.follow(&session.simulation);
-        let request = session.run_request.take();
-        if let Some(request) = &request {
-            self.open(ctx, session, request);
-        }
-        session.dynamics_setup = self.setup.run_setup();
-        request.is_some()
+        self.share(session);
+    }
+
+    fn handle(&mut self, ctx: &egui::Context, session: &mut Session, command: &Command) -> bool {
+        let Command::OpenRun(request) = command else {
+            return false;
+        };
+        self.open(ctx, session, request);
+        self.share(session);
+        true
     }
 
     fn ui(&mut self, ui: &mut egui::Ui, session: &mut Session) {

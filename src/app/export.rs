@@ -1,10 +1,10 @@
 //! Exports: each plot as PNG, SVG or CSV, the mesh as STL or OBJ, the 3D view as PNG. The format follows
 //! the file name's extension; every file is written atomically on a worker.
 
-use super::jobs::{Outcome, PathPurpose, Reply};
-use super::presets::pick;
+use super::command::Command;
+use super::figures;
+use super::jobs::{Outcome, PathPurpose, Reply, pick};
 use super::session::Session;
-use super::{domain_plot, sections};
 use crate::geometry::mesh::{MeshOptions, flat_mesh};
 use crate::io::export_mesh;
 use crate::io::figure::Figure;
@@ -29,14 +29,18 @@ impl ExportPanel {
                 .on_hover_text("The feasible-domain plot")
                 .clicked()
             {
-                export_figure(session, domain_plot::figure(session), path.clone());
+                let figure = figures::domain(&session.params, &session.model.domain);
+                export_figure(session, figure, path.clone());
             }
             if ui
                 .button("Section plot")
                 .on_hover_text("The section plot with its overlays")
                 .clicked()
             {
-                export_figure(session, sections::figure(session), path.clone());
+                let settings = &session.settings;
+                let (offsets, overlays) = (&settings.section_offsets_mm, &settings.overlays);
+                let figure = figures::sections(&session.model.surface, &session.params, offsets, overlays);
+                export_figure(session, figure, path.clone());
             }
             if ui
                 .button("Mesh")
@@ -50,7 +54,7 @@ impl ExportPanel {
                 .on_hover_text("The 3D preview as it is on screen")
                 .clicked()
             {
-                session.screenshot_request = Some(path);
+                session.commands.send(Command::ExportView(path));
             }
             if session.dialogs && ui.button("Choose…").clicked() {
                 session.jobs.spawn("save dialog", || {
@@ -113,13 +117,13 @@ pub fn save_view_screenshot(image: &egui::ColorImage, rect: egui::Rect, ppp: f32
     }
     let (cw, ch) = ((x1 - x0) as u32, (y1 - y0) as u32);
     // Encoding takes a few tens of ms: off the renderer's thread.
-    std::thread::spawn(move || {
+    reply.spawn("export view", move || {
         let result = crate::io::figure::encode_png_rgba(&rgba, cw, ch)
             .map_err(|e| e.to_string())
             .and_then(|png| crate::io::write_atomic(&path, |w| w.write_all(&png)).map_err(|e| e.to_string()));
-        reply.send(match result {
+        match result {
             Ok(()) => Outcome::Wrote(path),
             Err(e) => Outcome::Failed(e),
-        });
+        }
     });
 }

@@ -1,8 +1,8 @@
 //! The model guide, for teaching: the three wear stages, each parameter and the two boundaries of the
 //! feasible domain, with the equations and the current values.
 
-use super::Workspace;
 use super::session::Session;
+use super::workspace::Workspace;
 use crate::geometry::domain::{self, margins};
 use crate::units::m_to_mm;
 use egui::RichText;

@@ -1,12 +1,18 @@
-//! Work off the UI thread: file dialogs, loading, saving and exports run on worker threads and send
-//! their outcome back; the UI polls once a frame and never waits. Long computations report progress and
-//! stop when cancelled.
+//! Work off the UI thread, on the one worker pattern of [`crate::worker`]: file dialogs, loading, saving
+//! and exports are independent jobs whose outcomes queue here for the app; a panel's own computation is a
+//! [`Worker`] (progress, cancel, the newest request wins). The UI polls once a frame and never waits.
 
 use std::path::PathBuf;
 use std::sync::Arc;
 
-pub use crate::dynamics::Control;
+pub use crate::worker::{Wake, Worker};
 use std::sync::mpsc::{Receiver, Sender, channel};
+
+/// Wakes `ctx` (for a frame that takes a worker's answer).
+pub fn waker(ctx: &egui::Context) -> Wake {
+    let ctx = ctx.clone();
+    Arc::new(move || ctx.request_repaint())
+}
 
 /// What a finished job reports.
 #[derive(Debug)]
@@ -31,6 +37,11 @@ pub enum PathPurpose {
     PresetLoad,
     PresetSave,
     Export,
+}
+
+/// What a file dialog's answer means: the path for `purpose`, or cancelled.
+pub fn pick(path: Option<PathBuf>, purpose: PathPurpose) -> Outcome {
+    path.map_or(Outcome::Cancelled, |path| Outcome::Picked { purpose, path })
 }
 
 pub struct Jobs {
@@ -69,20 +80,9 @@ impl Jobs {
         }
     }
 
-    /// Runs `work` on a new thread.
+    /// Runs `work` on a worker thread; its outcome (a panic as a failure) arrives through [`Jobs::poll`].
     pub fn spawn(&mut self, name: &str, work: impl FnOnce() -> Outcome + Send + 'static) {
-        let reply = self.reply();
-        let spawned = std::thread::Builder::new()
-            .name(format!("wheelflat {name}"))
-            .spawn(move || {
-                let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(work))
-                    .unwrap_or_else(|_| Outcome::Failed("internal error in a background job".to_string()));
-                reply.send(outcome);
-            });
-        // If the thread could not start, the reply it owned was dropped unanswered and reports that.
-        if let Err(e) = spawned {
-            eprintln!("cannot start {name}: {e}");
-        }
+        self.reply().spawn(name, work);
     }
 
     /// Outcomes that arrived since the last poll.
@@ -108,6 +108,16 @@ impl Reply {
         self.deliver(outcome);
     }
 
+    /// Answers with the outcome of `work`, run on a worker thread (a panic answers as a failure).
+    pub fn spawn(self, name: &str, work: impl FnOnce() -> Outcome + Send + 'static) {
+        crate::worker::spawn(
+            name,
+            Arc::default(),
+            move |_| work(),
+            move |result| self.send(result.unwrap_or_else(Outcome::Failed)),
+        );
+    }
+
     fn deliver(&mut self, outcome: Outcome) {
         self.sent = true;
         let _ = self.tx.send(outcome);
@@ -125,181 +135,52 @@ impl Drop for Reply {
     }
 }
 
-/// One background computation with a typed result, for a panel that owns its work (loading files,
-/// reconstructing, a dynamics run). The work gets a [`Control`] to report progress and to see a cancel.
-/// Starting again cancels the computation still running and drops its result unseen; a panic in the
-/// work arrives as an error, never as silence.
-pub struct Task<T> {
-    rx: Option<Receiver<Result<T, String>>>,
-    control: Option<Arc<Control>>,
-}
-
-impl<T> Default for Task<T> {
-    fn default() -> Self {
-        Self {
-            rx: None,
-            control: None,
-        }
-    }
-}
-
-impl<T: Send + 'static> Task<T> {
-    /// Starts `work`, which neither reports progress nor looks at a cancel, on a new thread.
-    pub fn start(&mut self, ctx: &egui::Context, work: impl FnOnce() -> T + Send + 'static) {
-        self.start_controlled(ctx, move |_| work());
-    }
-
-    /// Starts `work` on a new thread with its own [`Control`]; the computation still running from an
-    /// earlier start is cancelled and its result is never delivered.
-    pub fn start_controlled(&mut self, ctx: &egui::Context, work: impl FnOnce(&Control) -> T + Send + 'static) {
-        self.cancel();
-        let control = Arc::new(Control::default());
-        let (tx, rx) = channel();
-        let wake = ctx.clone();
-        let failed = tx.clone();
-        let shared = Arc::clone(&control);
-        let spawned = std::thread::Builder::new()
-            .name("wheelflat task".into())
-            .spawn(move || {
-                let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| work(&shared)))
-                    .map_err(|_| "internal error in a background task".to_string());
-                let _ = tx.send(result);
-                wake.request_repaint();
-            });
-        if let Err(e) = spawned {
-            let _ = failed.send(Err(format!("cannot start a background task: {e}")));
-        }
-        self.rx = Some(rx);
-        self.control = Some(control);
-    }
-
-    /// The result, once it is there.
-    pub fn poll(&mut self) -> Option<Result<T, String>> {
-        let result = self.rx.as_ref()?.try_recv();
-        match result {
-            Ok(value) => {
-                self.finish();
-                Some(value)
-            }
-            Err(std::sync::mpsc::TryRecvError::Empty) => None,
-            Err(std::sync::mpsc::TryRecvError::Disconnected) => {
-                self.finish();
-                Some(Err("a background task ended without an answer".into()))
-            }
-        }
-    }
-
-    fn finish(&mut self) {
-        self.rx = None;
-        self.control = None;
-    }
-}
-
-impl<T> Task<T> {
-    pub fn busy(&self) -> bool {
-        self.rx.is_some()
-    }
-
-    /// Fraction done of the running computation, 0 … 1; None when nothing runs.
-    pub fn progress(&self) -> Option<f64> {
-        self.control.as_ref().map(|c| c.progress())
-    }
-
-    /// Asks the running computation to stop. Its answer (for work that honours the cancel, usually an
-    /// error saying so) still arrives through [`Task::poll`].
-    pub fn cancel(&self) {
-        if let Some(c) = &self.control {
-            c.cancel();
-        }
-    }
-
-    /// True once [`Task::cancel`] was called on the running computation.
-    pub fn cancelling(&self) -> bool {
-        self.control.as_ref().is_some_and(|c| c.is_cancelled())
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::sync::atomic::{AtomicBool, Ordering};
     use std::time::{Duration, Instant};
 
-    /// Polls until the task answers (the work runs on a real thread).
-    fn wait<T: Send + 'static>(task: &mut Task<T>) -> Result<T, String> {
+    fn outcomes(jobs: &mut Jobs, n: usize) -> Vec<Outcome> {
         let start = Instant::now();
-        loop {
-            if let Some(result) = task.poll() {
-                return result;
-            }
-            assert!(start.elapsed() < Duration::from_secs(10), "the task did not answer");
+        let mut all = Vec::new();
+        while all.len() < n {
+            all.extend(jobs.poll());
+            assert!(start.elapsed() < Duration::from_secs(10), "the jobs did not answer");
             std::thread::sleep(Duration::from_millis(2));
         }
-    }
-
-    /// Work that reports half done and waits for a cancel (at most 10 s); true if it saw one.
-    fn until_cancelled(control: &Control) -> bool {
-        control.set_progress(0.5);
-        let start = Instant::now();
-        while start.elapsed() < Duration::from_secs(10) {
-            if control.is_cancelled() {
-                return true;
-            }
-            std::thread::sleep(Duration::from_millis(1));
-        }
-        false
+        all
     }
 
     #[test]
-    fn cancel_is_seen_by_the_work_and_progress_by_the_watcher() {
-        let ctx = egui::Context::default();
-        let mut task = Task::default();
-        task.start_controlled(&ctx, until_cancelled);
-        let start = Instant::now();
-        while task.progress() != Some(0.5) {
-            assert!(start.elapsed() < Duration::from_secs(10), "no progress seen");
-            std::thread::sleep(Duration::from_millis(1));
-        }
-        assert!(task.busy() && !task.cancelling());
-        task.cancel();
-        assert!(task.cancelling());
-        assert_eq!(wait(&mut task), Ok(true));
-        assert!(!task.busy() && task.progress().is_none());
-    }
-
-    #[test]
-    fn a_superseded_result_is_never_delivered() {
-        let ctx = egui::Context::default();
-        let mut task = Task::default();
-        let saw_cancel = Arc::new(AtomicBool::new(false));
-        let flag = Arc::clone(&saw_cancel);
-        task.start_controlled(&ctx, move |c| {
-            flag.store(until_cancelled(c), Ordering::SeqCst);
-            1
-        });
-        // The second start cancels the first, which then answers at once; the second answers later.
-        task.start(&ctx, || {
-            std::thread::sleep(Duration::from_millis(50));
-            2
-        });
-        assert_eq!(wait(&mut task), Ok(2));
+    fn a_panicking_job_fails_with_its_message_and_the_others_answer() {
+        let mut jobs = Jobs::default();
+        jobs.spawn("broken job", || panic!("no such file"));
+        jobs.spawn("good job", || Outcome::Wrote("a.png".into()));
+        assert!(jobs.busy());
+        let all = outcomes(&mut jobs, 2);
+        assert!(!jobs.busy());
+        let failed: Vec<&String> = all
+            .iter()
+            .filter_map(|o| match o {
+                Outcome::Failed(m) => Some(m),
+                _ => None,
+            })
+            .collect();
+        assert_eq!(failed, ["internal error in broken job: no such file"]);
         assert!(
-            saw_cancel.load(Ordering::SeqCst),
-            "the first computation was not cancelled"
+            all.iter()
+                .any(|o| matches!(o, Outcome::Wrote(p) if p == std::path::Path::new("a.png")))
         );
-        std::thread::sleep(Duration::from_millis(20));
-        assert!(task.poll().is_none(), "a second answer arrived");
     }
 
     #[test]
-    fn a_panic_arrives_as_an_error() {
-        let ctx = egui::Context::default();
-        let mut task: Task<u32> = Task::default();
-        task.start(&ctx, || panic!("broken work"));
-        let result = wait(&mut task);
+    fn an_unanswered_reply_reports_itself() {
+        let mut jobs = Jobs::default();
+        drop(jobs.reply());
+        let all = outcomes(&mut jobs, 1);
         assert!(
-            result.as_ref().is_err_and(|e| e.contains("internal error")),
-            "{result:?}"
+            matches!(&all[0], Outcome::Failed(m) if m.contains("without an answer")),
+            "{all:?}"
         );
     }
 }

@@ -4,6 +4,7 @@
 //! impact position. They follow every change of the flat on a worker (`studies::live`); a click on the
 //! curve opens that run in the Dynamics tab.
 
+use super::command::Command;
 use super::dynamics::FlatChoice;
 use super::plotting::{self, PALETTE};
 use super::run_request::{RunRequest, RunSetup};
@@ -19,8 +20,11 @@ use std::time::Duration;
 const FRAME_SOON: Duration = Duration::from_millis(5);
 const POLL: Duration = Duration::from_millis(100);
 
+/// The panel and the runner of its figures (made with the first frame that shows it).
 #[derive(Default)]
-pub struct LivePanel;
+pub struct LivePanel {
+    runner: Option<LiveRunner>,
+}
 
 /// What the readout shows: the newest figures with a readout, and whether they are for other inputs
 /// than the current ones.
@@ -30,6 +34,10 @@ struct Shown {
 }
 
 impl LivePanel {
+    pub fn runner(&self) -> Option<&LiveRunner> {
+        self.runner.as_ref()
+    }
+
     pub fn ui(&mut self, ui: &mut egui::Ui, session: &mut Session) {
         let wanted = LiveInputs {
             sim: session.dynamics_setup.sim.clone(),
@@ -39,7 +47,7 @@ impl LivePanel {
             speed_kmh: session.settings.live_speed_kmh,
             curve_kmh: default_curve_kmh(),
         };
-        let runner = session.live.get_or_insert_with(|| {
+        let runner = self.runner.get_or_insert_with(|| {
             let ctx = ui.ctx().clone();
             // A frame soon rather than at once: points arrive in bursts and one frame shows several.
             LiveRunner::new(None, move || ctx.request_repaint_after(FRAME_SOON))
@@ -103,7 +111,7 @@ impl LivePanel {
             .previous()
             .filter(|_| newest.as_ref().is_none_or(|f| !f.complete));
         if let Some(request) = curve_plot(ui, figures, faded) {
-            session.run_request = Some(request);
+            session.commands.send(Command::OpenRun(request));
         }
     }
 

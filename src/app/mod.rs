@@ -1,11 +1,14 @@
 //! The desktop explorer. `Session` holds the state; each panel and workspace is its own file with a
-//! `ui` method. A new capability adds one [`Workspace`] (a tab of the central area) in a new file and one
-//! line in [`WheelflatApp::new`].
+//! `ui` method and owns its own state; panels ask the app for things through [`command::Command`]s. A new
+//! capability adds one [`Workspace`] (a tab of the central area) in a new file and one line in
+//! [`WheelflatApp::new`].
 
+mod command;
 mod contact;
 mod domain_plot;
 mod dynamics;
 mod export;
+mod figures;
 mod guide;
 mod history;
 mod jobs;
@@ -20,31 +23,21 @@ mod sections;
 pub mod session;
 mod studies;
 pub mod view3d;
+mod workspace;
 
 pub use view3d::View3d;
+pub use workspace::Workspace;
 
+use command::Command;
 use jobs::{Outcome, PathPurpose};
 use session::{Level, Session};
-
-/// A tab of the central area.
-pub trait Workspace {
-    fn title(&self) -> &'static str;
-    fn ui(&mut self, ui: &mut egui::Ui, session: &mut Session);
-    /// Runs every frame for every workspace, shown or not, before the active one draws: shares what
-    /// the other tabs read from this one and takes the requests addressed to it. True brings it forward.
-    fn sync(&mut self, _ctx: &egui::Context, _session: &mut Session) -> bool {
-        false
-    }
-    /// Files dropped on the window; a workspace that takes them returns true and is brought forward.
-    fn take_files(&mut self, _ctx: &egui::Context, _paths: &[std::path::PathBuf]) -> bool {
-        false
-    }
-}
 
 pub struct WheelflatApp {
     pub session: Session,
     workspaces: Vec<Box<dyn Workspace>>,
     active: usize,
+    /// The workspace drawn in the last frame.
+    drawn: usize,
     parameters: parameters::ParametersPanel,
     domain: domain_plot::DomainPlot,
     presets: presets::PresetsPanel,
@@ -83,6 +76,7 @@ impl WheelflatApp {
             session,
             workspaces,
             active: 0,
+            drawn: 0,
             parameters: Default::default(),
             domain: Default::default(),
             presets: Default::default(),
@@ -139,11 +133,41 @@ impl WheelflatApp {
         }
     }
 
-    /// Takes a screenshot for a requested 3D view export; the renderer calls back with the pixels.
-    fn screenshots(&mut self, ctx: &egui::Context) {
-        let Some(path) = self.session.screenshot_request.take() else {
-            return;
-        };
+    /// Where the Flat tab drew its 3D view this frame, in points (None when another tab is shown).
+    pub fn view_rect(&self) -> Option<egui::Rect> {
+        self.workspaces.get(self.drawn)?.view_rect()
+    }
+
+    /// The Flat tab's live impact force, once the tab has shown it.
+    pub fn live_runner(&self) -> Option<&crate::studies::live::LiveRunner> {
+        self.workspaces.iter().find_map(|w| {
+            let any: &dyn std::any::Any = w.as_ref();
+            any.downcast_ref::<preview::FlatWorkspace>()?.live_runner()
+        })
+    }
+
+    /// Answers the panels' commands, the ones sent while answering included.
+    fn handle_commands(&mut self, ctx: &egui::Context) {
+        while let Some(command) = self.session.commands.next() {
+            match command {
+                Command::ExportView(path) => self.screenshot(ctx, path),
+                Command::RunSetupChanged(setup) => self.session.dynamics_setup = setup,
+                command => {
+                    let session = &mut self.session;
+                    if let Some(k) = self
+                        .workspaces
+                        .iter_mut()
+                        .position(|w| w.handle(ctx, session, &command))
+                    {
+                        self.active = k;
+                    }
+                }
+            }
+        }
+    }
+
+    /// Takes a screenshot for a 3D view export to `path`; the renderer calls back with the pixels.
+    fn screenshot(&mut self, ctx: &egui::Context, path: std::path::PathBuf) {
         if !path.extension().is_some_and(|e| e.eq_ignore_ascii_case("png")) {
             let text = format!("the 3D view exports as PNG: {} does not end in .png", path.display());
             return self.session.inform(Level::Error, text);
@@ -151,7 +175,7 @@ impl WheelflatApp {
         if !self.has_3d_view {
             return self.session.inform(Level::Error, "no 3D view to export: it needs wgpu");
         }
-        let Some(rect) = self.session.view_rect else {
+        let Some(rect) = self.view_rect() else {
             return self
                 .session
                 .inform(Level::Error, "open the Flat tab to export its 3D view");
@@ -230,11 +254,10 @@ impl eframe::App for WheelflatApp {
             self.active = k;
         }
 
-        for (k, w) in self.workspaces.iter_mut().enumerate() {
-            if w.sync(&ctx, &mut self.session) {
-                self.active = k;
-            }
+        for w in self.workspaces.iter_mut() {
+            w.sync(&ctx, &mut self.session);
         }
+        self.handle_commands(&ctx);
 
         egui::Panel::top("menu").show(ui, |ui| self.menu_bar(ui));
         egui::Panel::bottom("status").show(ui, |ui| self.status_bar(ui));
@@ -251,15 +274,13 @@ impl eframe::App for WheelflatApp {
                     ui.collapsing("Exports", |ui| self.export.ui(ui, &mut self.session));
                 });
             });
-        // Set again by the Flat workspace if it draws the 3D view this frame.
-        self.session.view_rect = None;
         egui::CentralPanel::default_margins().show(ui, |ui| {
-            let active = self.active.min(self.workspaces.len() - 1);
-            self.workspaces[active].ui(ui, &mut self.session);
+            self.drawn = self.active.min(self.workspaces.len() - 1);
+            self.workspaces[self.drawn].ui(ui, &mut self.session);
         });
 
         // After the panels, so that the 3D view's rect is this frame's.
-        self.screenshots(&ctx);
+        self.handle_commands(&ctx);
         let interacting = ctx.input(|i| i.pointer.any_down());
         self.session.history.settle(&self.session.params, interacting);
         if self.session.jobs.busy() {

@@ -2,7 +2,7 @@
 //! (and a file dialog where one is available). Reading and writing happen on a worker; a broken or newer
 //! file is reported and the current parameters stay as they are.
 
-use super::jobs::{Outcome, PathPurpose};
+use super::jobs::{Outcome, PathPurpose, pick};
 use super::session::{Level, Session};
 use crate::io::preset::{self, Preset};
 use std::path::PathBuf;
@@ -92,10 +92,6 @@ impl PresetsPanel {
 pub fn apply(session: &mut Session, preset: &Preset) -> bool {
     session.simulation = preset.simulation();
     session.set_params(preset.params())
-}
-
-pub fn pick(path: Option<PathBuf>, purpose: PathPurpose) -> Outcome {
-    path.map_or(Outcome::Cancelled, |path| Outcome::Picked { purpose, path })
 }
 
 pub fn load(session: &mut Session, path: PathBuf) {

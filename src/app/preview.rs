@@ -1,16 +1,18 @@
 //! The flat workspace: the 3D preview of the flat on the tread above the section plots and, beside
 //! them, the live impact force.
 
-use super::Workspace;
 use super::live::LivePanel;
 use super::sections::SectionsPanel;
 use super::session::Session;
 use super::view3d::View3d;
+use super::workspace::Workspace;
 use eframe::egui_wgpu;
 
 pub struct FlatWorkspace {
     view: View3d,
     mesh_version: u64,
+    /// Where the 3D view was drawn the last time this tab drew, in points.
+    view_rect: Option<egui::Rect>,
     sections: SectionsPanel,
     live: LivePanel,
 }
@@ -20,15 +22,24 @@ impl FlatWorkspace {
         Self {
             view: View3d::new(render_state),
             mesh_version: u64::MAX,
+            view_rect: None,
             sections: SectionsPanel::default(),
-            live: LivePanel,
+            live: LivePanel::default(),
         }
+    }
+
+    pub fn live_runner(&self) -> Option<&crate::studies::live::LiveRunner> {
+        self.live.runner()
     }
 }
 
 impl Workspace for FlatWorkspace {
     fn title(&self) -> &'static str {
         "Flat"
+    }
+
+    fn view_rect(&self) -> Option<egui::Rect> {
+        self.view_rect
     }
 
     fn ui(&mut self, ui: &mut egui::Ui, session: &mut Session) {
@@ -59,7 +70,7 @@ impl Workspace for FlatWorkspace {
         self.view.wireframe = session.settings.wireframe;
         let height = (ui.available_height() * 0.55).max(160.0);
         let response = ui.allocate_ui(egui::vec2(ui.available_width(), height), |ui| self.view.ui(ui));
-        session.view_rect = Some(response.response.rect);
+        self.view_rect = Some(response.response.rect);
         ui.separator();
         ui.columns(2, |columns| {
             columns[0].heading("Sections");

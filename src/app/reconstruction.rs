@@ -7,10 +7,12 @@ mod results;
 mod settings;
 mod table;
 
-use super::Workspace;
-use super::jobs::Task;
+use table::Row;
+
+use super::jobs::{Worker, waker};
 use super::session::{Level, Session};
 use super::view3d::View3d;
+use super::workspace::Workspace;
 use crate::geometry::mesh::{Mesh, MeshOptions, flat_mesh};
 use crate::io::roughness::load_sections;
 use crate::reconstruction::detect::{Analysis, DetectOptions};
@@ -24,17 +26,6 @@ use eframe::egui_wgpu;
 use egui::RichText;
 use std::path::PathBuf;
 use std::sync::Arc;
-
-/// A loaded section with the user's settings for it.
-struct Row {
-    input: SectionInput,
-    analysis: Analysis,
-    /// The settings `analysis` was made with: a reconstruction reuses it while they are current.
-    detect: DetectOptions,
-    /// What reading the section noted.
-    notes: Vec<String>,
-    include: bool,
-}
 
 type SettingsKey = (f64, Vec<(bool, Option<bool>, Option<(f64, f64)>, String)>);
 type Loaded = (DetectOptions, Vec<(SectionInput, Analysis, Vec<String>)>, Vec<String>);
@@ -55,10 +46,10 @@ pub struct ReconstructionWorkspace {
     result: Option<Arc<Reconstruction>>,
     fit: Option<ModelFit>,
     /// One task per batch of files, so that a second batch never displaces the first.
-    loading: Vec<Task<Loaded>>,
-    reconstructing: Task<Reconstructed>,
-    reanalysing: Task<Reanalysed>,
-    fitting: Task<(u64, Result<ModelFit, String>)>,
+    loading: Vec<Worker<Loaded>>,
+    reconstructing: Worker<Reconstructed>,
+    reanalysing: Worker<Reanalysed>,
+    fitting: Worker<(u64, Result<ModelFit, String>)>,
     /// Bumped by every change to the sections or their settings; a result of an older generation is
     /// stale and cannot be fitted or exported.
     generation: u64,
@@ -79,9 +70,9 @@ impl ReconstructionWorkspace {
             result: None,
             fit: None,
             loading: Vec::new(),
-            reconstructing: Task::default(),
-            reanalysing: Task::default(),
-            fitting: Task::default(),
+            reconstructing: Worker::new("the reconstruction"),
+            reanalysing: Worker::new("the analysis"),
+            fitting: Worker::new("the model fit"),
             generation: 0,
             result_generation: 0,
             view: View3d::new(render_state),
@@ -91,8 +82,8 @@ impl ReconstructionWorkspace {
     /// Loads and analyses the files `paths` names (a dialog may be what names them), on a worker.
     fn load(&mut self, ctx: &egui::Context, paths: impl FnOnce() -> Vec<PathBuf> + Send + 'static) {
         let (detect, columns) = (self.options.detect, self.columns);
-        let mut task = Task::default();
-        task.start(ctx, move || {
+        let mut task = Worker::new("loading");
+        task.start(waker(ctx), move |_| {
             let (sections, mut warnings) = load_sections(&paths(), &columns);
             let mut analysed = Vec::new();
             for s in sections {
@@ -132,7 +123,7 @@ impl ReconstructionWorkspace {
         };
         let exaggeration = session.settings.exaggeration.clamp(1.0, 1000.0);
         let generation = self.generation;
-        self.reconstructing.start(ctx, move || {
+        self.reconstructing.start(waker(ctx), move |_| {
             let result = (|| {
                 let analysed = sections
                     .into_iter()
@@ -167,7 +158,7 @@ impl ReconstructionWorkspace {
     fn reanalyse(&mut self, ctx: &egui::Context) {
         let detect = self.options.detect;
         let inputs: Vec<SectionInput> = self.rows.iter().map(|r| r.input.clone()).collect();
-        self.reanalysing.start(ctx, move || {
+        self.reanalysing.start(waker(ctx), move |_| {
             let analysed = inputs
                 .iter()
                 .map(|s| (s.source.clone(), analyse_section(s, &detect).map_err(|e| e.to_string())))

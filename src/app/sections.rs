@@ -1,70 +1,12 @@
 //! Section plots: the centre section and sections at chosen lateral offsets (depth against x), with the
 //! Table 1 models of the same depth overlaid.
 
-use super::plotting::{self, PALETTE};
+use super::figures;
+use super::plotting;
 use super::session::Session;
-use crate::geometry::baselines::{Baseline, MODEL_NAMES, Quantity};
-use crate::io::figure::{Figure, Series, SeriesKind};
-use crate::units::{m_to_mm, mm_to_m};
+use crate::geometry::baselines::MODEL_NAMES;
+use crate::units::m_to_mm;
 use egui_plot::{Legend, Plot};
-
-/// Points per profile.
-const POINTS: usize = 401;
-
-/// The section plot as a figure (x and depth in mm, depth drawn downwards).
-pub fn figure(session: &Session) -> Figure {
-    let surface = &session.model.surface;
-    let mut half = 1.15 * surface.half_length();
-    let overlays: Vec<(String, Baseline)> = session
-        .settings
-        .overlays
-        .iter()
-        .filter_map(|name| Baseline::comparable(name, surface).map(|b| (name.clone(), b)))
-        .collect();
-    for (_, b) in &overlays {
-        half = half.max(0.575 * b.length());
-    }
-    let xs: Vec<f64> = (0..POINTS)
-        .map(|i| -half + 2.0 * half * i as f64 / (POINTS - 1) as f64)
-        .collect();
-    let profile = |f: &dyn Fn(f64) -> f64| xs.iter().map(|&x| [m_to_mm(x), m_to_mm(f(x))]).collect::<Vec<_>>();
-
-    let mut series = vec![Series {
-        name: "centre section".into(),
-        points: profile(&|x| surface.deviation(x, 0.0)),
-        color: PALETTE[0],
-        kind: SeriesKind::Line,
-    }];
-    for (i, &y_mm) in session.settings.section_offsets_mm.iter().enumerate() {
-        let y = mm_to_m(y_mm);
-        series.push(Series {
-            name: format!("section y = {y_mm} mm"),
-            points: profile(&|x| surface.deviation(x, y)),
-            color: PALETTE[(1 + i) % PALETTE.len()],
-            kind: SeriesKind::Line,
-        });
-    }
-    for (i, (name, model)) in overlays.iter().enumerate() {
-        let what = match model.quantity() {
-            Quantity::RadiusDeviation => "radius deviation",
-            Quantity::WheelCentreDrop => "wheel-centre drop",
-            Quantity::RailDip => "rail dip",
-        };
-        series.push(Series {
-            name: format!("{name} ({what})"),
-            points: profile(&|x| model.value(x)),
-            color: PALETTE[(3 + i) % PALETTE.len()],
-            kind: SeriesKind::Dashed,
-        });
-    }
-    Figure {
-        title: format!("Sections of the flat ({})", session.params),
-        x_label: "x along the rolling direction, mm".into(),
-        y_label: "depth below the unworn tread, mm".into(),
-        series,
-        invert_y: true,
-    }
-}
 
 #[derive(Default)]
 pub struct SectionsPanel {
@@ -121,7 +63,9 @@ impl SectionsPanel {
                 session.settings.section_offsets_mm.push(self.new_offset_mm);
             }
         });
-        let figure = figure(session);
+        let settings = &session.settings;
+        let (offsets, overlays) = (&settings.section_offsets_mm, &settings.overlays);
+        let figure = figures::sections(&session.model.surface, &session.params, offsets, overlays);
         Plot::new("sections")
             .legend(Legend::default())
             .invert_y(true)

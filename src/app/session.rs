@@ -1,6 +1,8 @@
 //! The explorer's state: the parameters, their derived model, settings, history, background jobs and
-//! the last message to the user. Every panel works on one `Session`.
+//! the last message to the user. Every panel works on one `Session`; what a panel needs from another
+//! goes through the command queue, which the app drains and answers.
 
+use super::command::Commands;
 use super::history::History;
 use super::jobs::Jobs;
 use crate::geometry::domain::{self, Domain};
@@ -148,16 +150,10 @@ pub struct Session {
     pub notice: Option<Notice>,
     /// Native file dialogs; off in tests and when `WHEELFLAT_NO_DIALOGS` is set.
     pub dialogs: bool,
-    /// Where to write the next screenshot of the 3D view.
-    pub screenshot_request: Option<std::path::PathBuf>,
-    /// Where the 3D view was drawn last frame, in points.
-    pub view_rect: Option<egui::Rect>,
-    /// The Dynamics tab's set-up, as it was last frame.
+    /// The Dynamics tab's set-up, as it last sent it (the app writes it, on `Command::RunSetupChanged`).
     pub dynamics_setup: super::run_request::RunSetup,
-    /// A run for the Dynamics tab to open.
-    pub run_request: Option<super::run_request::RunRequest>,
-    /// The Flat tab's live impact force (made with the first frame that shows it).
-    pub live: Option<crate::studies::live::LiveRunner>,
+    /// What the panels ask of the app this frame.
+    pub commands: Commands,
 }
 
 const NOT_RESTORED: &str = "the saved session could not be restored; starting from the default flat";
@@ -202,11 +198,8 @@ impl Session {
             jobs: Jobs::default(),
             notice,
             dialogs: std::env::var_os("WHEELFLAT_NO_DIALOGS").is_none(),
-            screenshot_request: None,
-            view_rect: None,
             dynamics_setup: Default::default(),
-            run_request: None,
-            live: None,
+            commands: Commands::default(),
         }
     }
 

@@ -3,12 +3,13 @@
 //! or heatmap filling in as points finish, and exports of the figure (PNG, SVG, CSV) and the study file.
 //! A click on a finished point opens its run in the Dynamics tab.
 
-use super::Workspace;
+use super::command::Command;
 use super::export::export_figure;
-use super::jobs::{Outcome, Task};
+use super::jobs::{Outcome, Worker, waker};
 use super::plotting;
 use super::run_request::{RunRequest, RunSetup};
 use super::session::{Level, Session};
+use super::workspace::Workspace;
 use crate::dynamics::Control;
 use crate::io::figure::Figure;
 use crate::io::figure::SeriesKind;
@@ -46,7 +47,7 @@ pub struct StudiesWorkspace {
     value: &'static str,
     threads: usize,
     export_path: String,
-    task: Task<Result<RunEnd, String>>,
+    task: Worker<Result<RunEnd, String>>,
     current: Option<Running>,
     status: String,
 }
@@ -60,7 +61,7 @@ impl Default for StudiesWorkspace {
             value: "p1_kn",
             threads: 0,
             export_path: "study.png".into(),
-            task: Task::default(),
+            task: Worker::new("the study"),
             current: None,
             status: String::new(),
         }
@@ -140,7 +141,7 @@ impl StudiesWorkspace {
         let threads = (self.threads > 0).then_some(self.threads);
         let p2_cutoff = study.base.sim.run.p2_cutoff_hz;
         let wake = ctx.clone();
-        self.task.start_controlled(ctx, move |control: &Control| {
+        self.task.start(waker(ctx), move |control: &Control| {
             let all: Vec<usize> = (0..study.grid.len()).collect();
             run_points(&study, &all, threads, control, &worker_progress, |result| {
                 sink_rows
@@ -349,7 +350,7 @@ impl Workspace for StudiesWorkspace {
             && let Some(screen) = plot.interact_pointer_pos()
             && let Some(request) = self.run_at(screen, &response.transform)
         {
-            session.run_request = Some(request);
+            session.commands.send(Command::OpenRun(request));
         }
     }
 }

@@ -13,31 +13,9 @@ use super::statics::equilibrium;
 use super::vehicle::Vehicle;
 use super::{stability, validate};
 use serde::Serialize;
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
 /// Progress and cancel, shared between a run and whoever watches it.
-#[derive(Default, Debug)]
-pub struct Control {
-    cancelled: AtomicBool,
-    progress_bits: AtomicU64,
-}
-
-impl Control {
-    pub fn cancel(&self) {
-        self.cancelled.store(true, Ordering::Relaxed);
-    }
-    pub fn is_cancelled(&self) -> bool {
-        self.cancelled.load(Ordering::Relaxed)
-    }
-    /// Fraction done, 0 … 1.
-    pub fn progress(&self) -> f64 {
-        f64::from_bits(self.progress_bits.load(Ordering::Relaxed))
-    }
-    pub fn set_progress(&self, fraction: f64) {
-        self.progress_bits
-            .store(fraction.clamp(0.0, 1.0).to_bits(), Ordering::Relaxed);
-    }
-}
+pub use crate::worker::Control;
 
 #[derive(Debug, Clone, Serialize)]
 pub struct RunOutput {

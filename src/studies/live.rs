@@ -10,7 +10,7 @@ use super::runner::{Progress, Study, run_point, run_points};
 use crate::dynamics::{Control, InputMode, RunSummary, Simulation};
 use crate::geometry::{FlatParams, FlatSurface, Stage};
 use crate::units::kmh_to_mps;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use crate::worker::{Wake, Worker};
 use std::sync::{Arc, Mutex, MutexGuard};
 
 /// What the live figures are computed for.
@@ -275,34 +275,18 @@ fn lock(figures: &Mutex<LiveFigures>) -> MutexGuard<'_, LiveFigures> {
     figures.lock().unwrap_or_else(|e| e.into_inner())
 }
 
-/// One computation: its cancel and its figures.
-struct Computation {
-    control: Arc<Control>,
-    figures: Arc<Mutex<LiveFigures>>,
-}
-
 /// Keeps the live figures on the latest inputs: each [`LiveRunner::start`] cancels the computation
 /// still running (it stops within a few hundred time steps) and starts one for the new inputs on its
 /// own thread. The figures of the newest computation are read while it fills them in.
 pub struct LiveRunner {
     threads: Option<usize>,
-    changed: Arc<dyn Fn() + Send + Sync>,
-    current: Option<Computation>,
+    changed: Wake,
+    worker: Worker<()>,
+    /// The newest computation's figures, shared with its thread.
+    current: Option<Arc<Mutex<LiveFigures>>>,
     /// The last figures with a readout of a superseded computation, shown (as stale) until the newest
     /// has its own.
     previous: Option<LiveFigures>,
-    /// Computations whose thread has not ended, the cancelled ones included.
-    alive: Arc<AtomicUsize>,
-    started: usize,
-}
-
-/// Counts a computation's thread as alive until it ends, however it ends.
-struct Alive(Arc<AtomicUsize>);
-
-impl Drop for Alive {
-    fn drop(&mut self) {
-        self.0.fetch_sub(1, Ordering::SeqCst);
-    }
 }
 
 impl LiveRunner {
@@ -312,70 +296,45 @@ impl LiveRunner {
         Self {
             threads,
             changed: Arc::new(changed),
+            worker: Worker::new("the live computation"),
             current: None,
             previous: None,
-            alive: Arc::new(AtomicUsize::new(0)),
-            started: 0,
         }
     }
 
     /// Starts computing the figures of `inputs`; the computation still running is cancelled.
     pub fn start(&mut self, inputs: LiveInputs) {
-        self.stop();
-        if let Some(old) = self.current.take() {
-            let old = lock(&old.figures).clone();
-            if old.readout.is_some() {
-                self.previous = Some(old);
-            }
+        if let Some(old) = self.figures()
+            && old.readout.is_some()
+        {
+            self.previous = Some(old);
         }
-        let control = Arc::new(Control::default());
         let figures = Arc::new(Mutex::new(LiveFigures::new(inputs)));
-        let (c, f, changed, threads) = (
-            Arc::clone(&control),
-            Arc::clone(&figures),
-            Arc::clone(&self.changed),
-            self.threads,
-        );
-        self.alive.fetch_add(1, Ordering::SeqCst);
-        let alive = Alive(Arc::clone(&self.alive));
-        let spawned = std::thread::Builder::new()
-            .name("wheelflat live".into())
-            .spawn(move || {
-                let _alive = alive;
-                let work = std::panic::AssertUnwindSafe(|| compute(&f, threads, &c, &*changed));
-                if std::panic::catch_unwind(work).is_err() {
-                    let mut figures = lock(&f);
-                    figures
-                        .readout
-                        .get_or_insert(Err("internal error in the live computation".into()));
-                    figures.complete = true;
-                }
-                changed();
-            });
-        if let Err(e) = spawned {
-            let mut f = lock(&figures);
-            f.readout = Some(Err(format!("cannot start the live computation: {e}")));
-            f.complete = true;
-        }
-        self.started += 1;
-        self.current = Some(Computation { control, figures });
+        let (f, changed, threads) = (Arc::clone(&figures), Arc::clone(&self.changed), self.threads);
+        self.worker
+            .start(Arc::clone(&self.changed), move |c| compute(&f, threads, c, &*changed));
+        self.current = Some(figures);
     }
 
     /// Cancels the running computation; what it finished is kept.
     pub fn stop(&self) {
-        if let Some(c) = &self.current {
-            c.control.cancel();
-        }
+        self.worker.cancel();
     }
 
     /// The inputs of the newest computation.
     pub fn inputs(&self) -> Option<LiveInputs> {
-        self.current.as_ref().map(|c| lock(&c.figures).inputs.clone())
+        self.current.as_ref().map(|f| lock(f).inputs.clone())
     }
 
-    /// The newest computation's figures as far as they go.
+    /// The newest computation's figures as far as they go; a computation that failed (a panic, a thread
+    /// that did not start) is complete with its error as the readout.
     pub fn figures(&self) -> Option<LiveFigures> {
-        self.current.as_ref().map(|c| lock(&c.figures).clone())
+        let mut figures = lock(self.current.as_ref()?).clone();
+        if let Some(e) = self.worker.failure() {
+            figures.readout.get_or_insert(Err(e));
+            figures.complete = true;
+        }
+        Some(figures)
     }
 
     /// The figures of the last superseded computation that had a readout.
@@ -385,25 +344,17 @@ impl LiveRunner {
 
     /// The newest computation is still running (not complete and not cancelled).
     pub fn computing(&self) -> bool {
-        self.current
-            .as_ref()
-            .is_some_and(|c| !c.control.is_cancelled() && !lock(&c.figures).complete)
+        !self.worker.cancelling() && self.figures().is_some_and(|f| !f.complete)
     }
 
     /// Computation threads that have not ended, cancelled ones included.
     pub fn alive(&self) -> usize {
-        self.alive.load(Ordering::SeqCst)
+        self.worker.alive()
     }
 
     /// Computations started so far.
     pub fn started(&self) -> usize {
-        self.started
-    }
-}
-
-impl Drop for LiveRunner {
-    fn drop(&mut self) {
-        self.stop();
+        self.worker.started()
     }
 }
 
@@ -411,6 +362,7 @@ impl Drop for LiveRunner {
 mod tests {
     use super::*;
     use crate::dynamics::{TrackParams, VehicleKind, simulate};
+    use std::sync::atomic::{AtomicUsize, Ordering};
     use std::time::{Duration, Instant};
 
     /// A quick set-up: one wheelset on a short rail, a few curve speeds.

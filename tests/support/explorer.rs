@@ -9,9 +9,8 @@ use wheelflat::app::WheelflatApp;
 /// adapter.
 pub fn explorer(wgpu: bool) -> Harness<'static, WheelflatApp> {
     let mut harness = explorer_live(wgpu);
-    let session = &mut harness.state_mut().session;
-    session.settings.live = false;
-    if let Some(live) = &session.live {
+    harness.state_mut().session.settings.live = false;
+    if let Some(live) = harness.state().live_runner() {
         live.stop();
     }
     harness.run();

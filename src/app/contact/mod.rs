@@ -4,21 +4,21 @@
 //! computed by the contact library on worker threads; the panel only draws the answer for the request it
 //! matches.
 
+mod pair;
 mod pressure;
 
-use super::Workspace;
+use super::jobs::{Worker, waker};
 use super::session::Session;
+use super::workspace::Workspace;
 use crate::contact::conicity::{equivalent_conicity, half_contact_distance, interpolate_delta_r, sweep};
 use crate::contact::jump::{JumpOptions, roll_over_flat};
 use crate::contact::search::{Side, wheel_outline};
-use crate::contact::{
-    ContactError, Profile, SearchOptions, Standard, Track, TrackOptions, Wheelset, WheelsetOptions, solve,
-};
+use crate::contact::{ContactError, SearchOptions, Standard, solve};
 use crate::geometry::{FlatParams, FlatSurface};
 use crate::units::{m_to_mm, mm_to_m};
 use egui::Color32;
 use egui_plot::{Legend, Line, Plot, Points, VLine};
-use std::sync::mpsc::{Receiver, channel};
+use pair::pair;
 
 const WHEELS: [Standard; 3] = [Standard::Lmb10, Standard::Lma, Standard::S1002];
 const RAILS: [Standard; 2] = [Standard::Chn60, Standard::Uic60E1];
@@ -54,20 +54,6 @@ struct View {
 
 fn points(v: impl IntoIterator<Item = (f64, f64)>) -> Vec<[f64; 2]> {
     v.into_iter().map(|(a, b)| [m_to_mm(a), m_to_mm(b)]).collect()
-}
-
-/// The wheelset of `wheel` profiles at nominal radius `radius` (m) on the track of `rail` profiles, both
-/// at their default placement.
-fn pair(wheel: Standard, rail: Standard, radius: f64) -> Result<(Wheelset, Track), ContactError> {
-    let wheelset = Wheelset::new(
-        Profile::standard(wheel),
-        WheelsetOptions {
-            radius,
-            ..WheelsetOptions::default()
-        },
-    )?;
-    let track = Track::new(Profile::standard(rail), TrackOptions::default())?;
-    Ok((wheelset, track))
 }
 
 fn compute(r: &Request) -> Result<View, ContactError> {
@@ -152,7 +138,9 @@ pub struct ContactWorkspace {
     lateral_mm: f64,
     tolerance_um: f64,
     shown: Option<(Request, Result<View, String>)>,
-    pending: Option<(Request, Receiver<Result<View, String>>)>,
+    /// The request the worker computes.
+    pending: Option<Request>,
+    worker: Worker<Result<View, String>>,
 }
 
 impl Default for ContactWorkspace {
@@ -166,6 +154,7 @@ impl Default for ContactWorkspace {
             tolerance_um: JumpOptions::default().tolerance * 1e6,
             shown: None,
             pending: None,
+            worker: Worker::new("the contact computation"),
         }
     }
 }
@@ -181,30 +170,21 @@ impl ContactWorkspace {
         }
     }
 
-    /// Starts a computation when the request changed, and takes a finished one.
+    /// Starts a computation when the request changed (the newest request wins), and takes a finished one.
     fn update(&mut self, ctx: &egui::Context, request: Request) {
-        if let Some((req, rx)) = &self.pending
-            && let Ok(result) = rx.try_recv()
+        if let Some(result) = self.worker.poll()
+            && let Some(req) = self.pending.take()
         {
-            self.shown = Some((req.clone(), result));
-            self.pending = None;
+            self.shown = Some((req, result.and_then(|view| view)));
         }
         let wanted = |r: Option<&Request>| r == Some(&request);
-        if wanted(self.shown.as_ref().map(|s| &s.0)) || wanted(self.pending.as_ref().map(|p| &p.0)) {
+        if wanted(self.shown.as_ref().map(|s| &s.0)) || wanted(self.pending.as_ref()) {
             return;
         }
-        let (tx, rx) = channel();
-        let (ctx, req) = (ctx.clone(), request.clone());
-        let spawned = std::thread::Builder::new()
-            .name("wheelflat contact".into())
-            .spawn(move || {
-                let _ = tx.send(compute(&req).map_err(|e| e.to_string()));
-                ctx.request_repaint();
-            });
-        match spawned {
-            Ok(_) => self.pending = Some((request, rx)),
-            Err(e) => self.shown = Some((request, Err(format!("cannot start the contact computation: {e}")))),
-        }
+        let req = request.clone();
+        self.worker
+            .start(waker(ctx), move |_| compute(&req).map_err(|e| e.to_string()));
+        self.pending = Some(request);
     }
 
     fn roll_request(&mut self, session: &Session) -> pressure::RollRequest {
@@ -268,7 +248,7 @@ impl Workspace for ContactWorkspace {
             let request = self.roll_request(session);
             self.pressure.update(ui.ctx(), request);
         }
-        let busy = self.pending.is_some() || (self.page == Page::Pressure && self.pressure.busy());
+        let busy = self.worker.busy() || (self.page == Page::Pressure && self.pressure.busy());
         if busy {
             ui.ctx().request_repaint_after(std::time::Duration::from_millis(50));
         }

@@ -3,7 +3,9 @@
 //! one position of that roll: its pressure field as a heat map with the patch outline and the Hertz
 //! ellipse of the unflatted contact, its figures, and its place on the roll's curves.
 
-use super::pair;
+use super::super::jobs::{Worker, waker};
+use super::super::session::Session;
+use super::pair::pair;
 use crate::contact::halfspace::{Control, Grid};
 use crate::contact::hertz::ellipse;
 use crate::contact::rolling::{FlatDeviation, RollPoint, RollingContact, RollingError, RollingOptions, roll};
@@ -15,8 +17,6 @@ use egui_plot::{Legend, Line, Plot, PlotImage, PlotPoint, VLine};
 use std::collections::HashMap;
 use std::f64::consts::PI;
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc::{Receiver, channel};
 
 /// Rolling step of the roll, mm (the slider's step: each slider position is one solved position).
 const STEP_MM: f64 = 1.0;
@@ -65,7 +65,7 @@ pub(super) struct RollView {
 
 /// The roll over the flat of `r`, every [`STEP_MM`], each position warm-started from the previous one;
 /// `None` when `cancel` was set (a newer request replaced it).
-fn compute(r: &RollRequest, cancel: &AtomicBool) -> Result<Option<RollView>, String> {
+fn compute(r: &RollRequest, cancel: &crate::worker::Control) -> Result<Option<RollView>, String> {
     let text = |e: &dyn std::fmt::Display| e.to_string();
     let (wheelset, track) = pair(r.wheel, r.rail, r.params.wheel_radius).map_err(|e| text(&e))?;
     let surface: Arc<FlatSurface> = Arc::new(FlatSurface::new(&r.params).map_err(|e| text(&e))?);
@@ -84,7 +84,7 @@ fn compute(r: &RollRequest, cancel: &AtomicBool) -> Result<Option<RollView>, Str
         let mut fields = Vec::with_capacity(positions.len());
         let mut warm: Option<Vec<f64>> = None;
         for &x in &positions {
-            if cancel.load(Ordering::Relaxed) {
+            if cancel.is_cancelled() {
                 return Ok(None);
             }
             let s = contact.solve_at(x, Control::Load(load), warm.as_deref())?;
@@ -231,7 +231,9 @@ pub(super) struct PressurePanel {
     load_kn: Option<f64>,
     position_mm: f64,
     shown: Option<(RollRequest, Result<RollView, String>)>,
-    pending: Option<(RollRequest, Receiver<Outcome>, Arc<AtomicBool>)>,
+    /// The request the worker computes.
+    pending: Option<RollRequest>,
+    worker: Worker<Outcome>,
     /// The heat map's texture and the position (and roll) it shows.
     texture: Option<(usize, u64, TextureHandle)>,
     scale: Option<TextureHandle>,
@@ -246,6 +248,7 @@ impl Default for PressurePanel {
             position_mm: 0.0,
             shown: None,
             pending: None,
+            worker: Worker::new("the roll over the flat"),
             texture: None,
             scale: None,
             generation: 0,
@@ -255,24 +258,22 @@ impl Default for PressurePanel {
 
 impl PressurePanel {
     /// The load, from the session's vehicle until the user sets one.
-    pub fn load_kn(&mut self, session: &super::Session) -> f64 {
+    pub fn load_kn(&mut self, session: &Session) -> f64 {
         *self
             .load_kn
             .get_or_insert_with(|| session.simulation.vehicle.static_wheel_load() * 1e-3)
     }
 
     pub fn busy(&self) -> bool {
-        self.pending.is_some()
+        self.worker.busy()
     }
 
     /// Starts a roll when the request changed (cancelling one still running), and takes a finished one.
     pub fn update(&mut self, ctx: &egui::Context, request: RollRequest) {
-        if let Some((req, rx, _)) = &self.pending
-            && let Ok(result) = rx.try_recv()
+        if let Some(result) = self.worker.poll()
+            && let Some(req) = self.pending.take()
         {
-            let req = req.clone();
-            self.pending = None;
-            match result {
+            match result.and_then(|outcome| outcome) {
                 Ok(Some(view)) => {
                     self.generation += 1;
                     self.shown = Some((req, Ok(view)));
@@ -282,29 +283,16 @@ impl PressurePanel {
             }
         }
         let wanted = |r: Option<&RollRequest>| r == Some(&request);
-        if wanted(self.shown.as_ref().map(|s| &s.0)) || wanted(self.pending.as_ref().map(|p| &p.0)) {
+        if wanted(self.shown.as_ref().map(|s| &s.0)) || wanted(self.pending.as_ref()) {
             return;
         }
-        if let Some((_, _, cancel)) = self.pending.take() {
-            cancel.store(true, Ordering::Relaxed);
-        }
-        let (tx, rx) = channel();
-        let cancel = Arc::new(AtomicBool::new(false));
-        let (ctx, req, flag) = (ctx.clone(), request.clone(), cancel.clone());
-        let spawned = std::thread::Builder::new()
-            .name("wheelflat roll".into())
-            .spawn(move || {
-                let _ = tx.send(compute(&req, &flag));
-                ctx.request_repaint();
-            });
-        match spawned {
-            Ok(_) => self.pending = Some((request, rx, cancel)),
-            Err(e) => self.shown = Some((request, Err(format!("cannot start the roll over the flat: {e}")))),
-        }
+        let req = request.clone();
+        self.worker.start(waker(ctx), move |control| compute(&req, control));
+        self.pending = Some(request);
     }
 
     /// The load field (before the request is made from it).
-    pub fn load_control(&mut self, ui: &mut egui::Ui, session: &super::Session) {
+    pub fn load_control(&mut self, ui: &mut egui::Ui, session: &Session) {
         let mut load = self.load_kn(session);
         let label = ui.label("load (kN)");
         ui.add(

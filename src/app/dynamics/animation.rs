@@ -2,7 +2,7 @@
 //! exaggerated scale, the wheel centre's path, the contact point and a force gauge. Play, pause and
 //! scrub; the plots' cursor follows the animation time.
 
-use super::Finished;
+use super::finished::Finished;
 use crate::dynamics::model::support_positions;
 use crate::units::{ms_to_s, n_to_kn, s_to_ms};
 use egui::{Align2, Color32, FontId, Pos2, Rect, Sense, Shape, Stroke, pos2, vec2};

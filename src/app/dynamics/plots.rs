@@ -1,7 +1,7 @@
 //! The tab's plots as [`Figure`]s (drawn on screen and exported alike): wheel–rail forces with P1 and
 //! the contact loss, rail and wheelset displacement, and the track's receptance.
 
-use super::Finished;
+use super::finished::Finished;
 use crate::app::plotting::{self, PALETTE};
 use crate::dynamics::{Receptance, ReceptancePoint};
 use crate::io::figure::{Figure, Series, SeriesKind};

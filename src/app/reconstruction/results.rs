@@ -63,7 +63,7 @@ impl ReconstructionWorkspace {
                     session.params.rail_radius,
                 );
                 let generation = self.result_generation;
-                self.fitting.start(ui.ctx(), move || {
+                self.fitting.start(super::super::jobs::waker(ui.ctx()), move |_| {
                     (generation, fit_model(&recon, rw, rr).map_err(|e| e.to_string()))
                 });
             }

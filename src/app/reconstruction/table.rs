@@ -1,10 +1,21 @@
 //! Cells of the sections table: a section's notes, its flat window (detected or set by hand), its depth with
 //! the uncertainty the noise leaves, and the noise.
 
-use super::Row;
-use crate::reconstruction::detect::Analysis;
+use crate::reconstruction::detect::{Analysis, DetectOptions};
+use crate::reconstruction::pipeline::SectionInput;
 use crate::units::{m_to_mm, m_to_um, mm_to_m};
 use egui::RichText;
+
+/// A loaded section with the user's settings for it.
+pub(super) struct Row {
+    pub(super) input: SectionInput,
+    pub(super) analysis: Analysis,
+    /// The settings `analysis` was made with: a reconstruction reuses it while they are current.
+    pub(super) detect: DetectOptions,
+    /// What reading the section noted.
+    pub(super) notes: Vec<String>,
+    pub(super) include: bool,
+}
 
 /// A section's notes: the first, and all of them on hover.
 pub fn notes_ui(ui: &mut egui::Ui, notes: &[&String]) {

@@ -1,0 +1,31 @@
+//! What a panel asks of the app. Panels do not write into each other's state: they send a [`Command`],
+//! and the app drains the queue during the frame (after the workspaces' `sync` and again after the
+//! panels have drawn) and hands each command to its owner.
+
+use super::run_request::{RunRequest, RunSetup};
+use std::path::PathBuf;
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum Command {
+    /// Set up, start and show this run in the Dynamics tab.
+    OpenRun(RunRequest),
+    /// Write the Flat tab's 3D view, as it is on screen, to this PNG file.
+    ExportView(PathBuf),
+    /// The Dynamics tab's set-up changed; the figures that follow it (the live impact force) take it.
+    RunSetupChanged(RunSetup),
+}
+
+/// The queue of commands sent this frame, in order.
+#[derive(Debug, Default)]
+pub struct Commands(Vec<Command>);
+
+impl Commands {
+    pub fn send(&mut self, command: Command) {
+        self.0.push(command);
+    }
+
+    /// The oldest command waiting, taken off the queue.
+    pub fn next(&mut self) -> Option<Command> {
+        (!self.0.is_empty()).then(|| self.0.remove(0))
+    }
+}
