@@ -3,15 +3,19 @@
 
 Each .rs file is a module; an edge A -> B means A names an item of B through a path
 (`use super::x`, `crate::app::x::Y`, `x::Y` for a child module `x`), followed through `pub use` re-exports
-to the file that defines the item. `#[cfg(test)]` modules are left out: tests may reach anywhere. Prints every strongly connected component with more than one file and exits 1
-when there is one.
+to the file that defines the item (`--files`: counted as the re-exporting file's). `#[cfg(test)]` modules
+are left out: tests may reach anywhere. Prints every strongly connected component with more than one file
+and exits 1 when there is one. Usage: `python3 .ci/import_cycles.py [--files] [src/app]` from the root.
 """
 
 import re
 import sys
 from pathlib import Path
 
-ROOT = Path(sys.argv[1] if len(sys.argv) > 1 else "src/app")
+ARGS = [a for a in sys.argv[1:] if not a.startswith("--")]
+# `--files`: an item re-exported by a file counts as that file's (the stricter, file-level reading).
+FOLLOW_REEXPORTS = "--files" not in sys.argv[1:]
+ROOT = Path(ARGS[0] if ARGS else "src/app")
 CRATE_PREFIX = ["crate"] + list(ROOT.relative_to("src").parts)
 
 
@@ -112,7 +116,7 @@ def main() -> int:
         for p in paths:
             target, item = resolve(mod, p)
             seen = set()
-            while target is not None and item in reexports.get(target, {}) and target not in seen:
+            while FOLLOW_REEXPORTS and target is not None and item in reexports.get(target, {}) and target not in seen:
                 seen.add(target)
                 target = reexports[target][item]
             if target is not None and target != mod:

@@ -44,15 +44,63 @@ struct Piece {
 
 pub fn estimate(model: &Model, force_bound: f64, psi: f64, phi: f64) -> StabilityEstimate {
     let n = model.rail.modes();
+    let (rail_max, rail_mode) = stiffest_rail_mode(model);
+    let (points, supports) = rail_points(model);
+    let mut pieces = track_pieces(model, supports);
+    pieces.extend(contact_pieces(model, force_bound, supports));
+    pieces.extend(suspension_pieces(model));
+    let (rest, damping_max) = gram_bounds(&pieces, &points);
+    let omega_max = (rail_max + rest).sqrt();
+    let stiffest = if rail_max >= rest {
+        format!(
+            "rail mode {} of {}, {:.0} Hz: fewer modes or a longer rail allow a longer step",
+            rail_mode + 1,
+            n,
+            rail_max.sqrt() / (2.0 * std::f64::consts::PI)
+        )
+    } else {
+        "the pads, support layers and contact springs".to_string()
+    };
+    let undamped = stability_limit(psi, phi) / omega_max;
+    let dt_limit = damped_step_limit(omega_max, damping_max, psi, phi);
+    // Name the dampers where they shorten the step noticeably.
+    let stiffest = if dt_limit < 0.95 * undamped {
+        format!(
+            "{stiffest}; the dampers of the pads, support layers and suspension (c/m up to {damping_max:.3e} 1/s, \
+             stable while c·Δt/m < {:.2}) shorten it from {undamped:.3e} s",
+            damping_limit(phi)
+        )
+    } else {
+        stiffest
+    };
+    StabilityEstimate {
+        omega_max,
+        damping_max,
+        dt_limit,
+        stiffest,
+    }
+}
+
+/// The largest ω² of the rail's modal blocks and the mode it belongs to.
+fn stiffest_rail_mode(model: &Model) -> (f64, usize) {
     let (mut rail_max, mut rail_mode) = (0.0f64, 0);
-    for k in 0..n {
+    for k in 0..model.rail.modes() {
         let w2 = model.rail.block_frequencies_sq(k).1;
         if w2 > rail_max {
             (rail_max, rail_mode) = (w2, k);
         }
     }
-    let sqrt_inv_m = |dof: usize| model.inv_mass[dof].sqrt();
-    // Rail points: the supports, then the wheels (at their start positions); mode values / sqrt(m_q).
+    (rail_max, rail_mode)
+}
+
+fn sqrt_inv_m(model: &Model, dof: usize) -> f64 {
+    model.inv_mass[dof].sqrt()
+}
+
+/// Rail points: the supports, then the wheels (at their start positions); mode values / sqrt(m_q). Also
+/// returns the number of supports.
+fn rail_points(model: &Model) -> (Vec<Vec<f64>>, usize) {
+    let n = model.rail.modes();
     let scale = 1.0 / model.rail.deflection_mass.sqrt();
     let mut points: Vec<Vec<f64>> = model
         .support_shapes
@@ -65,6 +113,11 @@ pub fn estimate(model: &Model, force_bound: f64, psi: f64, phi: f64) -> Stabilit
         model.rail.shapes_into(model.wheel_x(w, 0.0), &mut s);
         points.push(s.iter().map(|v| v * scale).collect());
     }
+    (points, supports)
+}
+
+/// The pads (on their rail point) and the support layers below them, support by support.
+fn track_pieces(model: &Model, supports: usize) -> Vec<Piece> {
     let nl = model.layout.layers;
     let mut pieces = Vec::new();
     for r in 0..2 {
@@ -72,7 +125,7 @@ pub fn estimate(model: &Model, force_bound: f64, psi: f64, phi: f64) -> Stabilit
             let base = model.layout.supports[r] + i * nl;
             let mut sparse = Vec::new();
             if nl > 0 {
-                sparse.push((base, -sqrt_inv_m(base)));
+                sparse.push((base, -sqrt_inv_m(model, base)));
             }
             pieces.push(Piece {
                 k: model.pad.stiffness,
@@ -81,9 +134,9 @@ pub fn estimate(model: &Model, force_bound: f64, psi: f64, phi: f64) -> Stabilit
                 sparse,
             });
             for (l, &(_, k, c)) in model.layers.iter().enumerate() {
-                let mut sparse = vec![(base + l, sqrt_inv_m(base + l))];
+                let mut sparse = vec![(base + l, sqrt_inv_m(model, base + l))];
                 if l + 1 < nl {
-                    sparse.push((base + l + 1, -sqrt_inv_m(base + l + 1)));
+                    sparse.push((base + l + 1, -sqrt_inv_m(model, base + l + 1)));
                 }
                 pieces.push(Piece {
                     k,
@@ -94,7 +147,13 @@ pub fn estimate(model: &Model, force_bound: f64, psi: f64, phi: f64) -> Stabilit
             }
         }
     }
+    pieces
+}
+
+/// The contact springs, linearised at `force_bound` (the flat wheel's by its excitation).
+fn contact_pieces(model: &Model, force_bound: f64, supports: usize) -> Vec<Piece> {
     let kh = hertz::tangent_stiffness(force_bound, model.hertz_g);
+    let mut pieces = Vec::new();
     for (w, wheel) in model.vehicle.wheels.iter().enumerate() {
         let kh = match &model.flat {
             Some(f) if f.wheel == w => f.excitation.stiffness_bound(force_bound, model.hertz_g),
@@ -105,7 +164,7 @@ pub fn estimate(model: &Model, force_bound: f64, psi: f64, phi: f64) -> Stabilit
             .terms
             .iter()
             .filter(|t| t.1 != 0.0)
-            .map(|&(i, c)| (i, c * sqrt_inv_m(i)))
+            .map(|&(i, c)| (i, c * sqrt_inv_m(model, i)))
             .collect();
         pieces.push(Piece {
             k: kh,
@@ -114,10 +173,16 @@ pub fn estimate(model: &Model, force_bound: f64, psi: f64, phi: f64) -> Stabilit
             sparse,
         });
     }
+    pieces
+}
+
+/// The suspension's springs with the dampers in parallel to them (Maxwell dampers do not limit the step).
+fn suspension_pieces(model: &Model) -> Vec<Piece> {
+    let mut pieces = Vec::new();
     for c in &model.vehicle.connections {
         if let Element::Kelvin { stiffness, damping } = c.element {
-            let upper = c.upper.terms.iter().map(|&(i, v)| (i, v * sqrt_inv_m(i)));
-            let lower = c.lower.terms.iter().map(|&(i, v)| (i, -v * sqrt_inv_m(i)));
+            let upper = c.upper.terms.iter().map(|&(i, v)| (i, v * sqrt_inv_m(model, i)));
+            let lower = c.lower.terms.iter().map(|&(i, v)| (i, -v * sqrt_inv_m(model, i)));
             let sparse = upper.chain(lower).filter(|t| t.1 != 0.0).collect();
             pieces.push(Piece {
                 k: stiffness,
@@ -127,6 +192,12 @@ pub fn estimate(model: &Model, force_bound: f64, psi: f64, phi: f64) -> Stabilit
             });
         }
     }
+    pieces
+}
+
+/// Gershgorin's bounds of the Gram matrix of `pieces` (on the rail at `points`) with each piece's k, and
+/// with its c: (bound of λ_max of the stiffness but the rail modes, bound of the largest damping rate).
+fn gram_bounds(pieces: &[Piece], points: &[Vec<f64>]) -> (f64, f64) {
     // Gram matrix rows |G_ef| = sqrt(k_e k_f)·|w_e·w_f|, bounded by the sum of the parts' magnitudes.
     let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>().abs();
     let mut point_dots = vec![0.0; points.len() * points.len()];
@@ -165,35 +236,5 @@ pub fn estimate(model: &Model, force_bound: f64, psi: f64, phi: f64) -> Stabilit
         }
         rows.iter().copied().fold(0.0, f64::max)
     };
-    let rest = bound(&|p: &Piece| p.k);
-    let damping_max = bound(&|p: &Piece| p.c);
-    let omega_max = (rail_max + rest).sqrt();
-    let stiffest = if rail_max >= rest {
-        format!(
-            "rail mode {} of {}, {:.0} Hz: fewer modes or a longer rail allow a longer step",
-            rail_mode + 1,
-            n,
-            rail_max.sqrt() / (2.0 * std::f64::consts::PI)
-        )
-    } else {
-        "the pads, support layers and contact springs".to_string()
-    };
-    let undamped = stability_limit(psi, phi) / omega_max;
-    let dt_limit = damped_step_limit(omega_max, damping_max, psi, phi);
-    // Name the dampers where they shorten the step noticeably.
-    let stiffest = if dt_limit < 0.95 * undamped {
-        format!(
-            "{stiffest}; the dampers of the pads, support layers and suspension (c/m up to {damping_max:.3e} 1/s, \
-             stable while c·Δt/m < {:.2}) shorten it from {undamped:.3e} s",
-            damping_limit(phi)
-        )
-    } else {
-        stiffest
-    };
-    StabilityEstimate {
-        omega_max,
-        damping_max,
-        dt_limit,
-        stiffest,
-    }
+    (bound(&|p: &Piece| p.k), bound(&|p: &Piece| p.c))
 }

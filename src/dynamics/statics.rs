@@ -51,32 +51,72 @@ impl RailStatics {
 }
 
 pub fn equilibrium(model: &Model, column_stiffness: f64) -> Result<Equilibrium, DynamicsError> {
-    let n = model.rail.modes();
+    let nw = model.vehicle.wheels.len();
+    let statics = RailStatics::new(model, column_stiffness)?;
+    let under = UnitLoads::new(model, &statics);
+    let compliance = under.compliance(model);
+    let (xv, p) = wheel_loads(model, &compliance)?;
+    let (x, v) = track_state(model, column_stiffness, &xv, &p, &under);
+    Ok(Equilibrium {
+        x,
+        v,
+        wheel_loads: p.iter().copied().collect(),
+        track_flexibility: (0..nw).map(|w| compliance[(w, w)]).collect(),
+    })
+}
+
+/// The rail under a unit load at each wheel (at its start position): the mode values there, and the
+/// modal amplitudes of the deflection and of its slope's load.
+struct UnitLoads {
+    shapes: Vec<Vec<f64>>,
+    unit: Vec<DVector<f64>>,
+    unit_slope: Vec<DVector<f64>>,
+}
+
+impl UnitLoads {
+    fn new(model: &Model, statics: &RailStatics) -> Self {
+        let n = model.rail.modes();
+        let nw = model.vehicle.wheels.len();
+        let mut shapes = vec![vec![0.0; n]; nw];
+        let mut slopes = vec![vec![0.0; n]; nw];
+        let mut unit = Vec::with_capacity(nw);
+        let mut unit_slope = Vec::with_capacity(nw);
+        for w in 0..nw {
+            let x = model.wheel_x(w, 0.0);
+            model.rail.shapes_into(x, &mut shapes[w]);
+            model.rail.slopes_into(x, &mut slopes[w]);
+            unit.push(statics.solve(&shapes[w]));
+            unit_slope.push(statics.solve(&slopes[w]));
+        }
+        Self {
+            shapes,
+            unit,
+            unit_slope,
+        }
+    }
+
+    /// The track's static compliance between the wheels, m/N: wheels on one rail act on each other.
+    fn compliance(&self, model: &Model) -> DMatrix<f64> {
+        let nw = model.vehicle.wheels.len();
+        let same_rail = |a: usize, b: usize| model.vehicle.wheels[a].side == model.vehicle.wheels[b].side;
+        // The left-out modes' static flexibility acts locally, under each wheel on its own.
+        let residual = model.residual_flexibility;
+        DMatrix::from_fn(nw, nw, |a, b| {
+            if same_rail(a, b) {
+                let local = if a == b { residual } else { 0.0 };
+                DVector::from_column_slice(&self.shapes[a]).dot(&self.unit[b]) + local
+            } else {
+                0.0
+            }
+        })
+    }
+}
+
+/// The vehicle's static displacements and the wheel loads, N, by Newton's method on the track's
+/// `compliance`.
+fn wheel_loads(model: &Model, compliance: &DMatrix<f64>) -> Result<(DVector<f64>, DVector<f64>), DynamicsError> {
     let nw = model.vehicle.wheels.len();
     let nv = model.layout.vehicle;
-    let statics = RailStatics::new(model, column_stiffness)?;
-    let mut shapes = vec![vec![0.0; n]; nw];
-    let mut slopes = vec![vec![0.0; n]; nw];
-    let mut unit = Vec::with_capacity(nw);
-    let mut unit_slope = Vec::with_capacity(nw);
-    for w in 0..nw {
-        let x = model.wheel_x(w, 0.0);
-        model.rail.shapes_into(x, &mut shapes[w]);
-        model.rail.slopes_into(x, &mut slopes[w]);
-        unit.push(statics.solve(&shapes[w]));
-        unit_slope.push(statics.solve(&slopes[w]));
-    }
-    let same_rail = |a: usize, b: usize| model.vehicle.wheels[a].side == model.vehicle.wheels[b].side;
-    // The left-out modes' static flexibility acts locally, under each wheel on its own.
-    let residual = model.residual_flexibility;
-    let compliance = DMatrix::from_fn(nw, nw, |a, b| {
-        if same_rail(a, b) {
-            let local = if a == b { residual } else { 0.0 };
-            DVector::from_column_slice(&shapes[a]).dot(&unit[b]) + local
-        } else {
-            0.0
-        }
-    });
     let kv = model.vehicle.static_stiffness();
     let g = model.hertz_g;
     let e: Vec<f64> = (0..nw)
@@ -90,7 +130,6 @@ pub fn equilibrium(model: &Model, column_stiffness: f64) -> Result<Equilibrium, 
     let total: f64 = model.vehicle.loads.iter().sum();
     let mut p = DVector::from_element(nw, total / nw as f64);
     let fg = DVector::from_column_slice(&model.vehicle.loads);
-    let mut converged = false;
     for _ in 0..60 {
         let mut jac = DMatrix::<f64>::zeros(nv + nw, nv + nw);
         jac.view_mut((0, 0), (nv, nv)).copy_from(&kv);
@@ -124,15 +163,26 @@ pub fn equilibrium(model: &Model, column_stiffness: f64) -> Result<Equilibrium, 
             p[w] = (p[w] + step[nv + w]).max(1e-3 * total / nw as f64);
         }
         if step.rows(nv, nw).amax() < 1e-10 * total {
-            converged = true;
-            break;
+            return Ok((xv, p));
         }
     }
-    if !converged {
-        return Err(DynamicsError::Internal(
-            "the static equilibrium of the vehicle on the track did not converge in 60 Newton steps".into(),
-        ));
-    }
+    Err(DynamicsError::Internal(
+        "the static equilibrium of the vehicle on the track did not converge in 60 Newton steps".into(),
+    ))
+}
+
+/// The whole state for the vehicle at `xv` on wheel loads `p`: the rail's modal amplitudes (and their
+/// rates under loads moving at the speed) and the support columns' displacements.
+fn track_state(
+    model: &Model,
+    column_stiffness: f64,
+    xv: &DVector<f64>,
+    p: &DVector<f64>,
+    under: &UnitLoads,
+) -> (Vec<f64>, Vec<f64>) {
+    let n = model.rail.modes();
+    let nw = model.vehicle.wheels.len();
+    let nv = model.layout.vehicle;
     let mut x = vec![0.0; model.layout.total];
     let mut v = vec![0.0; model.layout.total];
     x[..nv].copy_from_slice(xv.as_slice());
@@ -140,9 +190,9 @@ pub fn equilibrium(model: &Model, column_stiffness: f64) -> Result<Equilibrium, 
         let mut q = DVector::<f64>::zeros(n);
         let mut qd = DVector::<f64>::zeros(n);
         for w in (0..nw).filter(|&w| model.vehicle.wheels[w].side.index() == side) {
-            q += &unit[w] * p[w];
+            q += &under.unit[w] * p[w];
             // d/dt of the deflection under loads moving at the speed.
-            qd += &unit_slope[w] * (p[w] * model.speed);
+            qd += &under.unit_slope[w] * (p[w] * model.speed);
         }
         let rb = model.layout.rail[side];
         x[rb..rb + n].copy_from_slice(q.as_slice());
@@ -167,10 +217,5 @@ pub fn equilibrium(model: &Model, column_stiffness: f64) -> Result<Equilibrium, 
             }
         }
     }
-    Ok(Equilibrium {
-        x,
-        v,
-        wheel_loads: p.iter().copied().collect(),
-        track_flexibility: (0..nw).map(|w| compliance[(w, w)]).collect(),
-    })
+    (x, v)
 }

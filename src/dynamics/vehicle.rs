@@ -82,9 +82,19 @@ pub struct Vehicle {
     pub car_body: Option<usize>,
 }
 
+/// A vehicle as it is put together: bodies first, then the connections between them.
+#[derive(Default)]
 struct Builder {
     bodies: Vec<Body>,
     dofs: usize,
+    connections: Vec<Connection>,
+    wheelset_bodies: Vec<usize>,
+    bogie_bodies: Vec<usize>,
+    car_body: Option<usize>,
+    /// Loads of parts not modelled, on a body, N (down +).
+    extra_load: Vec<(usize, f64)>,
+    /// Position of each wheelset along the vehicle, m.
+    ws_offsets: Vec<f64>,
 }
 
 impl Builder {
@@ -116,145 +126,168 @@ impl Builder {
         }
         PointMap { terms }
     }
-}
 
-impl Vehicle {
-    pub fn new(p: &VehicleParams) -> Self {
-        let mut b = Builder {
-            bodies: Vec::new(),
-            dofs: 0,
-        };
-        let mut connections = Vec::new();
-        let mut wheelset_bodies = Vec::new();
-        let mut bogie_bodies = Vec::new();
-        let mut car_body = None;
-        let mut extra_load = Vec::new();
-        // Primary suspension between a frame point above (x_frame, ±y) and the wheelset below.
-        let primary = |b: &Builder, frame: usize, x_frame: f64, ws: usize, out: &mut Vec<Connection>| {
+    /// A spring and its damper (Maxwell: with the damper's series stiffness) side by side between `upper`
+    /// and `lower`, named `spring` and `damper`.
+    fn spring_and_damper(
+        &mut self,
+        (spring, damper): (String, String),
+        upper: PointMap,
+        lower: PointMap,
+        stiffness: f64,
+        series_stiffness: f64,
+        damping: f64,
+    ) {
+        self.connections.push(Connection {
+            name: spring,
+            upper,
+            lower,
+            element: Element::Kelvin {
+                stiffness,
+                damping: 0.0,
+            },
+        });
+        self.connections.push(Connection {
+            name: damper,
+            upper,
+            lower,
+            element: Element::Maxwell {
+                series_stiffness,
+                damping,
+            },
+        });
+    }
+
+    /// Primary suspension between a frame point above (x_frame, ±y) and the wheelset below.
+    fn primary(&mut self, p: &VehicleParams, frame: usize, x_frame: f64, ws: usize) {
+        for side in [Side::Left, Side::Right] {
+            let y = side.sign() * p.primary_span / 2.0;
+            let (upper, lower) = (self.point(frame, x_frame, y), self.point(ws, 0.0, y));
+            let names = (
+                format!("primary spring {:?}", side),
+                format!("primary damper {:?}", side),
+            );
+            self.spring_and_damper(
+                names,
+                upper,
+                lower,
+                p.primary_stiffness,
+                p.primary_damper_series_stiffness,
+                p.primary_damping,
+            );
+        }
+    }
+
+    /// A wheelset body, named by its place in the vehicle.
+    fn wheelset(&mut self, p: &VehicleParams) -> usize {
+        let name = format!("wheelset {}", self.wheelset_bodies.len() + 1);
+        let ws = self.body(&name, p.wheelset_mass, Some(p.wheelset_roll_inertia), None);
+        self.wheelset_bodies.push(ws);
+        ws
+    }
+
+    /// The car body on two bogies on air springs, each bogie on two wheelsets.
+    fn full(&mut self, p: &VehicleParams) {
+        let (lc, lw) = (p.bogie_centre_distance / 2.0, p.wheelbase / 2.0);
+        let car = self.body(
+            "car body",
+            p.car_body_mass,
+            Some(p.car_body_roll_inertia),
+            Some(p.car_body_pitch_inertia),
+        );
+        self.car_body = Some(car);
+        for (i, xb) in [lc, -lc].into_iter().enumerate() {
+            let bogie = self.body(
+                &format!("bogie {}", i + 1),
+                p.bogie_mass,
+                Some(p.bogie_roll_inertia),
+                Some(p.bogie_pitch_inertia),
+            );
+            self.bogie_bodies.push(bogie);
             for side in [Side::Left, Side::Right] {
-                let y = side.sign() * p.primary_span / 2.0;
-                let (upper, lower) = (b.point(frame, x_frame, y), b.point(ws, 0.0, y));
-                out.push(Connection {
-                    name: format!("primary spring {:?}", side),
-                    upper,
-                    lower,
-                    element: Element::Kelvin {
-                        stiffness: p.primary_stiffness,
-                        damping: 0.0,
-                    },
-                });
-                out.push(Connection {
-                    name: format!("primary damper {:?}", side),
-                    upper,
-                    lower,
-                    element: Element::Maxwell {
-                        series_stiffness: p.primary_damper_series_stiffness,
-                        damping: p.primary_damping,
-                    },
-                });
-            }
-        };
-        let ws_offsets: Vec<f64> = match p.kind {
-            VehicleKind::Full => {
-                let (lc, lw) = (p.bogie_centre_distance / 2.0, p.wheelbase / 2.0);
-                let car = b.body(
-                    "car body",
-                    p.car_body_mass,
-                    Some(p.car_body_roll_inertia),
-                    Some(p.car_body_pitch_inertia),
+                let y = side.sign() * p.secondary_span / 2.0;
+                let (upper, lower) = (self.point(car, xb, y), self.point(bogie, 0.0, y));
+                let names = (
+                    format!("air spring {} {:?}", i + 1, side),
+                    format!("secondary damper {} {:?}", i + 1, side),
                 );
-                car_body = Some(car);
-                let mut xs = Vec::new();
-                for (i, xb) in [lc, -lc].into_iter().enumerate() {
-                    let bogie = b.body(
-                        &format!("bogie {}", i + 1),
-                        p.bogie_mass,
-                        Some(p.bogie_roll_inertia),
-                        Some(p.bogie_pitch_inertia),
-                    );
-                    bogie_bodies.push(bogie);
-                    for side in [Side::Left, Side::Right] {
-                        let y = side.sign() * p.secondary_span / 2.0;
-                        let (upper, lower) = (b.point(car, xb, y), b.point(bogie, 0.0, y));
-                        connections.push(Connection {
-                            name: format!("air spring {} {:?}", i + 1, side),
-                            upper,
-                            lower,
-                            element: Element::Kelvin {
-                                stiffness: p.secondary_stiffness,
-                                damping: 0.0,
-                            },
-                        });
-                        connections.push(Connection {
-                            name: format!("secondary damper {} {:?}", i + 1, side),
-                            upper,
-                            lower,
-                            element: Element::Maxwell {
-                                series_stiffness: p.secondary_damper_series_stiffness,
-                                damping: p.secondary_damping,
-                            },
-                        });
-                    }
-                    for xw in [lw, -lw] {
-                        let ws = b.body(
-                            &format!("wheelset {}", wheelset_bodies.len() + 1),
-                            p.wheelset_mass,
-                            Some(p.wheelset_roll_inertia),
-                            None,
-                        );
-                        wheelset_bodies.push(ws);
-                        primary(&b, bogie, xw, ws, &mut connections);
-                        xs.push(xb + xw);
-                    }
-                }
-                xs
+                self.spring_and_damper(
+                    names,
+                    upper,
+                    lower,
+                    p.secondary_stiffness,
+                    p.secondary_damper_series_stiffness,
+                    p.secondary_damping,
+                );
             }
-            VehicleKind::SingleWheelset => {
-                // Half a bogie frame as the sprung mass; the car body's share (a quarter of it) as a load.
-                let sprung = b.body("half bogie", p.bogie_mass / 2.0, Some(p.bogie_roll_inertia / 2.0), None);
-                bogie_bodies.push(sprung);
-                let ws = b.body("wheelset 1", p.wheelset_mass, Some(p.wheelset_roll_inertia), None);
-                wheelset_bodies.push(ws);
-                primary(&b, sprung, 0.0, ws, &mut connections);
-                extra_load.push((sprung, GRAVITY * p.car_body_mass / 4.0));
-                vec![0.0]
+            for xw in [lw, -lw] {
+                let ws = self.wheelset(p);
+                self.primary(p, bogie, xw, ws);
+                self.ws_offsets.push(xb + xw);
             }
-            VehicleKind::UnsprungWheelset => {
-                let ws = b.body("wheelset 1", p.wheelset_mass, Some(p.wheelset_roll_inertia), None);
-                wheelset_bodies.push(ws);
-                let axle_load = 2.0 * p.static_wheel_load();
-                extra_load.push((ws, axle_load - GRAVITY * p.wheelset_mass));
-                vec![0.0]
-            }
-        };
-        let lead = ws_offsets[0];
+        }
+    }
+
+    /// Half a bogie frame as the sprung mass; the car body's share (a quarter of it) as a load.
+    fn single_wheelset(&mut self, p: &VehicleParams) {
+        let sprung = self.body("half bogie", p.bogie_mass / 2.0, Some(p.bogie_roll_inertia / 2.0), None);
+        self.bogie_bodies.push(sprung);
+        let ws = self.wheelset(p);
+        self.primary(p, sprung, 0.0, ws);
+        self.extra_load.push((sprung, GRAVITY * p.car_body_mass / 4.0));
+        self.ws_offsets.push(0.0);
+    }
+
+    /// The wheelset alone, loaded with its axle load.
+    fn unsprung_wheelset(&mut self, p: &VehicleParams) {
+        let ws = self.wheelset(p);
+        let axle_load = 2.0 * p.static_wheel_load();
+        self.extra_load.push((ws, axle_load - GRAVITY * p.wheelset_mass));
+        self.ws_offsets.push(0.0);
+    }
+
+    /// The vehicle: its wheels (offsets from the leading wheelset) and its constant loads.
+    fn finish(self, p: &VehicleParams) -> Vehicle {
+        let lead = self.ws_offsets[0];
         let mut wheels = Vec::new();
-        for (i, (&ws, &x)) in wheelset_bodies.iter().zip(&ws_offsets).enumerate() {
+        for (i, (&ws, &x)) in self.wheelset_bodies.iter().zip(&self.ws_offsets).enumerate() {
             for side in [Side::Left, Side::Right] {
                 wheels.push(Wheel {
                     wheelset: i,
                     side,
                     offset: x - lead,
-                    point: b.point(ws, 0.0, side.sign() * p.contact_span / 2.0),
+                    point: self.point(ws, 0.0, side.sign() * p.contact_span / 2.0),
                 });
             }
         }
-        let mut loads = vec![0.0; b.dofs];
-        for body in &b.bodies {
+        let mut loads = vec![0.0; self.dofs];
+        for body in &self.bodies {
             loads[body.first_dof] += GRAVITY * body.mass;
         }
-        for (body, load) in extra_load {
-            loads[b.bodies[body].first_dof] += load;
+        for &(body, load) in &self.extra_load {
+            loads[self.bodies[body].first_dof] += load;
         }
-        Self {
-            bodies: b.bodies,
-            connections,
+        Vehicle {
+            bodies: self.bodies,
+            connections: self.connections,
             loads,
             wheels,
-            wheelset_bodies,
-            bogie_bodies,
-            car_body,
+            wheelset_bodies: self.wheelset_bodies,
+            bogie_bodies: self.bogie_bodies,
+            car_body: self.car_body,
         }
+    }
+}
+
+impl Vehicle {
+    pub fn new(p: &VehicleParams) -> Self {
+        let mut b = Builder::default();
+        match p.kind {
+            VehicleKind::Full => b.full(p),
+            VehicleKind::SingleWheelset => b.single_wheelset(p),
+            VehicleKind::UnsprungWheelset => b.unsprung_wheelset(p),
+        }
+        b.finish(p)
     }
 
     pub fn dofs(&self) -> usize {

@@ -93,109 +93,15 @@ impl Animation {
         if h.time.is_empty() {
             return;
         }
-        let i = sample_at(&h.time, self.time);
-        let flat = run.flat_wheel();
-        let wheelset = run.sim.run.flat_wheelset;
-        let radius = run.sim.vehicle.wheel_radius;
-        let z_wheel = |j: usize| {
-            h.wheelset_displacement
-                .get(wheelset)
-                .and_then(|z| z.get(j))
-                .copied()
-                .unwrap_or(0.0)
-        };
-
-        // True scale along the rail; depths and displacements exaggerated by `ex`.
-        let gauge_w = 70.0;
-        let scene = Rect::from_min_max(rect.min, pos2(rect.max.x - gauge_w, rect.max.y));
-        let r_px = 0.3 * rect.height();
-        let ppm = f64::from(r_px) / radius;
-        let ex = if run.tread_depth > 0.0 {
-            (DEPTH_ON_SCREEN * radius / run.tread_depth).clamp(1.0, 1e5)
-        } else {
-            100.0
-        };
-        let down = |z: f64| (ex * ppm * z) as f32;
-        let cx = scene.center().x;
-        let rail_y = scene.top() + 0.72 * scene.height();
-        let x_now = h.flat_wheel_x[i];
-        let screen_x = |x: f64| cx + ((x - x_now) * ppm) as f32;
-
-        // The rail, bent under the wheel in the shape of a beam on an elastic foundation.
-        let track = &run.sim.track;
-        let foundation = track.support_static_stiffness() / track.support_spacing;
-        let beta = (foundation / (4.0 * track.rail.youngs_modulus * track.rail.second_moment)).powf(0.25);
-        let z_rail = h.rail_displacement.get(i).copied().unwrap_or(0.0);
-        let rail: Vec<Pos2> = (0..=200)
-            .map(|k| {
-                let x = scene.left() + scene.width() * k as f32 / 200.0;
-                let u = beta * (f64::from(x - cx) / ppm).abs();
-                pos2(x, rail_y + down(z_rail * (-u).exp() * (u.cos() + u.sin())))
-            })
-            .collect();
-        let rail_color = visuals.weak_text_color();
-        painter.add(Shape::line(rail, Stroke::new(3.0, rail_color)));
-        // The rail supports (pads on their sleepers or slab), where the run has them.
-        let half_view = f64::from(scene.width()) / ppm;
-        for xs in support_positions(track)
-            .into_iter()
-            .filter(|xs| (xs - x_now).abs() < half_view)
-        {
-            let x = screen_x(xs);
-            let block = Rect::from_center_size(pos2(x, rail_y + 12.0), vec2(18.0, 10.0));
-            painter.rect_filled(block, 2.0, rail_color.gamma_multiply(0.6));
-        }
-
-        // The wheel centre's path: the whole run faint, the part travelled strong.
-        let centre_y = |j: usize| rail_y - r_px + down(z_wheel(j));
-        let stride = (h.time.len() / 1500).max(1);
-        let path: Vec<(usize, Pos2)> = (0..h.time.len())
-            .step_by(stride)
-            .map(|j| (j, pos2(screen_x(h.flat_wheel_x[j]), centre_y(j))))
-            .filter(|(_, p)| scene.x_range().contains(p.x))
-            .collect();
-        let path_color = Color32::from_rgb(44, 160, 44);
-        painter.add(Shape::line(
-            path.iter().map(|p| p.1).collect(),
-            Stroke::new(1.0, path_color.gamma_multiply(0.4)),
-        ));
-        painter.add(Shape::line(
-            path.iter().filter(|(j, _)| *j <= i).map(|p| p.1).collect(),
-            Stroke::new(2.0, path_color),
-        ));
-
-        // The wheel: its outline with the flat, turned by the rotation since the flat centre was at the
-        // bottom. The point at angle ψ ahead of the bottom is at tread coordinate R·(rotation + ψ).
-        let centre = pos2(cx, centre_y(i));
-        let rotation = h.flat_angle[i];
-        let n = run.tread.len();
-        let outline: Vec<Pos2> = (0..720)
-            .map(|k| {
-                let psi = 2.0 * PI * k as f64 / 720.0;
-                let material = (rotation + psi + PI).rem_euclid(2.0 * PI);
-                let e = run.tread[((material / (2.0 * PI) * n as f64) as usize).min(n - 1)];
-                let r = r_px - down(e);
-                centre + vec2(psi.sin() as f32, psi.cos() as f32) * r
-            })
-            .collect();
-        let wheel_color = visuals.strong_text_color();
-        painter.add(Shape::closed_line(outline, Stroke::new(2.0, wheel_color)));
-        // A spoke to the flat centre and two more, so the rotation shows.
-        for k in 0..3 {
-            let psi = -rotation + 2.0 * PI * f64::from(k) / 3.0;
-            let tip = centre + vec2(psi.sin() as f32, psi.cos() as f32) * (0.85 * r_px);
-            let color = if k == 0 {
-                Color32::from_rgb(214, 39, 40)
-            } else {
-                wheel_color
-            };
-            painter.line_segment([centre, tip], Stroke::new(1.5, color));
-        }
-        painter.circle_filled(centre, 3.0, wheel_color);
+        let scene = Scene::new(rect, run, sample_at(&h.time, self.time));
+        let i = scene.i;
+        scene.rail(&painter, run, visuals.weak_text_color());
+        scene.centre_path(&painter, run);
+        scene.wheel(&painter, run, visuals.strong_text_color());
 
         // The contact point: filled in contact, hollow while the wheel is off the rail.
-        let force = h.wheel_force[flat][i];
-        let contact = pos2(cx, rail_y + down(z_rail));
+        let force = h.wheel_force[run.flat_wheel()][i];
+        let contact = pos2(scene.cx, scene.rail_y + scene.down(scene.z_rail));
         let red = Color32::from_rgb(214, 39, 40);
         if force > 0.0 {
             painter.circle_filled(contact, 5.0, red);
@@ -203,18 +109,161 @@ impl Animation {
             painter.circle_stroke(contact, 5.0, Stroke::new(2.0, red));
         }
         let note = format!(
-            "t = {:.3} ms   flat depth and displacements ×{ex:.0}",
-            s_to_ms(h.time[i])
+            "t = {:.3} ms   flat depth and displacements ×{:.0}",
+            s_to_ms(h.time[i]),
+            scene.ex
         );
         painter.text(
-            scene.left_top() + vec2(8.0, 6.0),
+            scene.rect.left_top() + vec2(8.0, 6.0),
             Align2::LEFT_TOP,
             note,
             FontId::proportional(13.0),
             visuals.text_color(),
         );
-        let gauge = Rect::from_min_max(pos2(scene.right(), rect.top()), rect.max);
+        let gauge = Rect::from_min_max(pos2(scene.rect.right(), rect.top()), rect.max);
         gauge_ui(&painter, gauge, run, force, visuals.text_color());
+    }
+}
+
+/// Where things go on screen at sample `i`: true scale along the rail, depths and displacements
+/// exaggerated by `ex`, the flat wheel in the middle.
+struct Scene {
+    /// The drawing without the gauge.
+    rect: Rect,
+    i: usize,
+    /// Wheel radius, points.
+    r_px: f32,
+    /// Points per metre along the rail.
+    ppm: f64,
+    ex: f64,
+    cx: f32,
+    rail_y: f32,
+    /// The flat wheel's position along the rail, m.
+    x_now: f64,
+    /// The rail's displacement under the wheel, m.
+    z_rail: f64,
+}
+
+impl Scene {
+    fn new(rect: Rect, run: &Finished, i: usize) -> Self {
+        let gauge_w = 70.0;
+        let scene = Rect::from_min_max(rect.min, pos2(rect.max.x - gauge_w, rect.max.y));
+        let r_px = 0.3 * rect.height();
+        let radius = run.sim.vehicle.wheel_radius;
+        let h = &run.output.histories;
+        Self {
+            rect: scene,
+            i,
+            r_px,
+            ppm: f64::from(r_px) / radius,
+            ex: if run.tread_depth > 0.0 {
+                (DEPTH_ON_SCREEN * radius / run.tread_depth).clamp(1.0, 1e5)
+            } else {
+                100.0
+            },
+            cx: scene.center().x,
+            rail_y: scene.top() + 0.72 * scene.height(),
+            x_now: h.flat_wheel_x[i],
+            z_rail: h.rail_displacement.get(i).copied().unwrap_or(0.0),
+        }
+    }
+
+    /// A displacement `z` (m, down positive) on screen, exaggerated.
+    fn down(&self, z: f64) -> f32 {
+        (self.ex * self.ppm * z) as f32
+    }
+
+    fn screen_x(&self, x: f64) -> f32 {
+        self.cx + ((x - self.x_now) * self.ppm) as f32
+    }
+
+    /// The flat wheelset's displacement at sample `j`, m.
+    fn z_wheel(run: &Finished, j: usize) -> f64 {
+        let h = &run.output.histories;
+        h.wheelset_displacement
+            .get(run.sim.run.flat_wheelset)
+            .and_then(|z| z.get(j))
+            .copied()
+            .unwrap_or(0.0)
+    }
+
+    fn centre_y(&self, run: &Finished, j: usize) -> f32 {
+        self.rail_y - self.r_px + self.down(Self::z_wheel(run, j))
+    }
+
+    /// The rail, bent under the wheel in the shape of a beam on an elastic foundation, and its supports
+    /// (pads on their sleepers or slab), where the run has them.
+    fn rail(&self, painter: &egui::Painter, run: &Finished, color: Color32) {
+        let track = &run.sim.track;
+        let foundation = track.support_static_stiffness() / track.support_spacing;
+        let beta = (foundation / (4.0 * track.rail.youngs_modulus * track.rail.second_moment)).powf(0.25);
+        let scene = self.rect;
+        let rail: Vec<Pos2> = (0..=200)
+            .map(|k| {
+                let x = scene.left() + scene.width() * k as f32 / 200.0;
+                let u = beta * (f64::from(x - self.cx) / self.ppm).abs();
+                pos2(
+                    x,
+                    self.rail_y + self.down(self.z_rail * (-u).exp() * (u.cos() + u.sin())),
+                )
+            })
+            .collect();
+        painter.add(Shape::line(rail, Stroke::new(3.0, color)));
+        let half_view = f64::from(scene.width()) / self.ppm;
+        for xs in support_positions(track)
+            .into_iter()
+            .filter(|xs| (xs - self.x_now).abs() < half_view)
+        {
+            let x = self.screen_x(xs);
+            let block = Rect::from_center_size(pos2(x, self.rail_y + 12.0), vec2(18.0, 10.0));
+            painter.rect_filled(block, 2.0, color.gamma_multiply(0.6));
+        }
+    }
+
+    /// The wheel centre's path: the whole run faint, the part travelled strong.
+    fn centre_path(&self, painter: &egui::Painter, run: &Finished) {
+        let h = &run.output.histories;
+        let stride = (h.time.len() / 1500).max(1);
+        let path: Vec<(usize, Pos2)> = (0..h.time.len())
+            .step_by(stride)
+            .map(|j| (j, pos2(self.screen_x(h.flat_wheel_x[j]), self.centre_y(run, j))))
+            .filter(|(_, p)| self.rect.x_range().contains(p.x))
+            .collect();
+        let path_color = Color32::from_rgb(44, 160, 44);
+        painter.add(Shape::line(
+            path.iter().map(|p| p.1).collect(),
+            Stroke::new(1.0, path_color.gamma_multiply(0.4)),
+        ));
+        painter.add(Shape::line(
+            path.iter().filter(|(j, _)| *j <= self.i).map(|p| p.1).collect(),
+            Stroke::new(2.0, path_color),
+        ));
+    }
+
+    /// The wheel: its outline with the flat, turned by the rotation since the flat centre was at the
+    /// bottom (the point at angle ψ ahead of the bottom is at tread coordinate R·(rotation + ψ)), with a
+    /// spoke to the flat centre and two more, so the rotation shows.
+    fn wheel(&self, painter: &egui::Painter, run: &Finished, color: Color32) {
+        let centre = pos2(self.cx, self.centre_y(run, self.i));
+        let rotation = run.output.histories.flat_angle[self.i];
+        let n = run.tread.len();
+        let outline: Vec<Pos2> = (0..720)
+            .map(|k| {
+                let psi = 2.0 * PI * k as f64 / 720.0;
+                let material = (rotation + psi + PI).rem_euclid(2.0 * PI);
+                let e = run.tread[((material / (2.0 * PI) * n as f64) as usize).min(n - 1)];
+                let r = self.r_px - self.down(e);
+                centre + vec2(psi.sin() as f32, psi.cos() as f32) * r
+            })
+            .collect();
+        painter.add(Shape::closed_line(outline, Stroke::new(2.0, color)));
+        for k in 0..3 {
+            let psi = -rotation + 2.0 * PI * f64::from(k) / 3.0;
+            let tip = centre + vec2(psi.sin() as f32, psi.cos() as f32) * (0.85 * self.r_px);
+            let spoke = if k == 0 { Color32::from_rgb(214, 39, 40) } else { color };
+            painter.line_segment([centre, tip], Stroke::new(1.5, spoke));
+        }
+        painter.circle_filled(centre, 3.0, color);
     }
 }
 

@@ -106,84 +106,16 @@ impl SharedGpu {
                 size_of::<SceneUniforms>(),
             )],
         });
-        let blit_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("view3d_blit"),
-            entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 1,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Texture {
-                        multisampled: false,
-                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                    },
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 2,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                    count: None,
-                },
-                uniform_entry(3, wgpu::ShaderStages::VERTEX, size_of::<BlitUniforms>()),
-            ],
-        });
-        let scene_pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("view3d_scene"),
-            bind_group_layouts: &[Some(&scene_layout)],
-            immediate_size: 0,
-        });
-        let blit_pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("view3d_blit"),
-            bind_group_layouts: &[Some(&blit_layout)],
-            immediate_size: 0,
-        });
-
-        let vertex_layout = wgpu::VertexBufferLayout {
-            array_stride: size_of::<GpuVertex>() as wgpu::BufferAddress,
-            step_mode: wgpu::VertexStepMode::Vertex,
-            attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32],
+        let blit_layout = blit_layout(device);
+        let scene_pipeline_layout = pipeline_layout(device, "view3d_scene", &scene_layout);
+        let mesh = MeshPipeline {
+            device,
+            module: &module,
+            layout: &scene_pipeline_layout,
         };
-        let mesh_pipeline = |label: &str,
-                             vertex_entry: &str,
-                             fragment_entry: &str,
-                             topology: wgpu::PrimitiveTopology,
-                             depth: wgpu::DepthStencilState,
-                             blend: Option<wgpu::BlendState>| {
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(label),
-                layout: Some(&scene_pipeline_layout),
-                vertex: wgpu::VertexState {
-                    module: &module,
-                    entry_point: Some(vertex_entry),
-                    compilation_options: Default::default(),
-                    buffers: &[Some(vertex_layout.clone())],
-                },
-                primitive: wgpu::PrimitiveState {
-                    topology,
-                    cull_mode: None,
-                    ..Default::default()
-                },
-                depth_stencil: Some(depth),
-                multisample: wgpu::MultisampleState::default(),
-                fragment: Some(wgpu::FragmentState {
-                    module: &module,
-                    entry_point: Some(fragment_entry),
-                    compilation_options: Default::default(),
-                    targets: &[Some(wgpu::ColorTargetState {
-                        format: COLOR_FORMAT,
-                        blend,
-                        write_mask: wgpu::ColorWrites::ALL,
-                    })],
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
-        };
-        let surface_pipeline = mesh_pipeline(
+        let surface_pipeline = mesh.build(
             "view3d_surface",
-            "vs_surface",
-            "fs_surface",
+            ("vs_surface", "fs_surface"),
             wgpu::PrimitiveTopology::TriangleList,
             wgpu::DepthStencilState {
                 format: DEPTH_FORMAT,
@@ -199,10 +131,9 @@ impl SharedGpu {
             },
             None,
         );
-        let wire_pipeline = mesh_pipeline(
+        let wire_pipeline = mesh.build(
             "view3d_wire",
-            "vs_wire",
-            "fs_wire",
+            ("vs_wire", "fs_wire"),
             wgpu::PrimitiveTopology::LineList,
             wgpu::DepthStencilState {
                 format: DEPTH_FORMAT,
@@ -213,36 +144,7 @@ impl SharedGpu {
             },
             Some(wgpu::BlendState::ALPHA_BLENDING),
         );
-        let blit_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("view3d_blit"),
-            layout: Some(&blit_pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("vs_blit"),
-                compilation_options: Default::default(),
-                buffers: &[],
-            },
-            primitive: wgpu::PrimitiveState::default(),
-            // egui's pass has no depth attachment and, with eframe's default settings, one sample.
-            depth_stencil: None,
-            multisample: wgpu::MultisampleState::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some(if target_format.is_srgb() {
-                    "fs_blit_linear"
-                } else {
-                    "fs_blit_gamma"
-                }),
-                compilation_options: Default::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format: target_format,
-                    blend: None,
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        let blit_pipeline = blit_pipeline(device, &module, &blit_layout, target_format);
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("view3d_image"),
             mag_filter: wgpu::FilterMode::Linear,
@@ -259,6 +161,133 @@ impl SharedGpu {
             views: HashMap::new(),
         }
     }
+}
+
+/// The blit's bindings: the view's colour image, its sampler and where it goes on screen.
+fn blit_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
+    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("view3d_blit"),
+        entries: &[
+            wgpu::BindGroupLayoutEntry {
+                binding: 1,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Texture {
+                    multisampled: false,
+                    sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                },
+                count: None,
+            },
+            wgpu::BindGroupLayoutEntry {
+                binding: 2,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                count: None,
+            },
+            uniform_entry(3, wgpu::ShaderStages::VERTEX, size_of::<BlitUniforms>()),
+        ],
+    })
+}
+
+fn pipeline_layout(device: &wgpu::Device, label: &str, bindings: &wgpu::BindGroupLayout) -> wgpu::PipelineLayout {
+    device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some(label),
+        bind_group_layouts: &[Some(bindings)],
+        immediate_size: 0,
+    })
+}
+
+/// What the mesh's pipelines (surface and wireframe) share: the shader and the scene's bindings.
+struct MeshPipeline<'a> {
+    device: &'a wgpu::Device,
+    module: &'a wgpu::ShaderModule,
+    layout: &'a wgpu::PipelineLayout,
+}
+
+impl MeshPipeline<'_> {
+    /// A pipeline drawing the mesh's vertices into the view's own colour and depth textures.
+    fn build(
+        &self,
+        label: &str,
+        (vertex_entry, fragment_entry): (&str, &str),
+        topology: wgpu::PrimitiveTopology,
+        depth: wgpu::DepthStencilState,
+        blend: Option<wgpu::BlendState>,
+    ) -> wgpu::RenderPipeline {
+        let vertex_layout = wgpu::VertexBufferLayout {
+            array_stride: size_of::<GpuVertex>() as wgpu::BufferAddress,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32],
+        };
+        self.device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some(label),
+            layout: Some(self.layout),
+            vertex: wgpu::VertexState {
+                module: self.module,
+                entry_point: Some(vertex_entry),
+                compilation_options: Default::default(),
+                buffers: &[Some(vertex_layout)],
+            },
+            primitive: wgpu::PrimitiveState {
+                topology,
+                cull_mode: None,
+                ..Default::default()
+            },
+            depth_stencil: Some(depth),
+            multisample: wgpu::MultisampleState::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: self.module,
+                entry_point: Some(fragment_entry),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format: COLOR_FORMAT,
+                    blend,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            multiview_mask: None,
+            cache: None,
+        })
+    }
+}
+
+/// The pipeline that copies the view's image into egui's pass, in `target_format`.
+fn blit_pipeline(
+    device: &wgpu::Device,
+    module: &wgpu::ShaderModule,
+    bindings: &wgpu::BindGroupLayout,
+    target_format: wgpu::TextureFormat,
+) -> wgpu::RenderPipeline {
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("view3d_blit"),
+        layout: Some(&pipeline_layout(device, "view3d_blit", bindings)),
+        vertex: wgpu::VertexState {
+            module,
+            entry_point: Some("vs_blit"),
+            compilation_options: Default::default(),
+            buffers: &[],
+        },
+        primitive: wgpu::PrimitiveState::default(),
+        // egui's pass has no depth attachment and, with eframe's default settings, one sample.
+        depth_stencil: None,
+        multisample: wgpu::MultisampleState::default(),
+        fragment: Some(wgpu::FragmentState {
+            module,
+            entry_point: Some(if target_format.is_srgb() {
+                "fs_blit_linear"
+            } else {
+                "fs_blit_gamma"
+            }),
+            compilation_options: Default::default(),
+            targets: &[Some(wgpu::ColorTargetState {
+                format: target_format,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
 }
 
 fn uniform_entry(binding: u32, visibility: wgpu::ShaderStages, size: usize) -> wgpu::BindGroupLayoutEntry {
