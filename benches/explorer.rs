@@ -112,7 +112,7 @@ fn quiet(harness: &mut Harness<'_, WheelflatApp>) {
     let session = &mut harness.state_mut().session;
     session.dialogs = false;
     session.settings.live = false;
-    if let Some(live) = &session.live {
+    if let Some(live) = harness.state().live_runner() {
         live.stop();
     }
 }

@@ -152,6 +152,12 @@ impl WheelflatApp {
             match command {
                 Command::ExportView(path) => self.screenshot(ctx, path),
                 Command::RunSetupChanged(setup) => self.session.dynamics_setup = setup,
+                Command::ReconstructionChanged(surface) => self.session.reconstruction = surface,
+                Command::ApplyPreset(preset) => {
+                    if presets::apply(&mut self.session, &preset) {
+                        self.session.inform(Level::Info, format!("preset '{}'", preset.name));
+                    }
+                }
                 command => {
                     let session = &mut self.session;
                     if let Some(k) = self

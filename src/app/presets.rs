@@ -2,8 +2,9 @@
 //! (and a file dialog where one is available). Reading and writing happen on a worker; a broken or newer
 //! file is reported and the current parameters stay as they are.
 
+use super::command::Command;
 use super::jobs::{Outcome, PathPurpose, pick};
-use super::session::{Level, Session};
+use super::session::Session;
 use crate::io::preset::{self, Preset};
 use std::path::PathBuf;
 
@@ -27,9 +28,7 @@ impl PresetsPanel {
     pub fn menu(&mut self, ui: &mut egui::Ui, session: &mut Session) {
         for p in &self.builtin {
             if ui.button(&p.name).on_hover_text(&p.description).clicked() {
-                if apply(session, p) {
-                    session.inform(Level::Info, format!("preset '{}'", p.name));
-                }
+                session.commands.send(Command::ApplyPreset(p.clone()));
                 ui.close();
             }
         }

@@ -9,6 +9,7 @@ mod table;
 
 use table::Row;
 
+use super::command::Command;
 use super::jobs::{Worker, waker};
 use super::session::{Level, Session};
 use super::view3d::View3d;
@@ -234,7 +235,8 @@ impl ReconstructionWorkspace {
                         m_to_mm(recon.width)
                     );
                     session.inform(Level::Info, text);
-                    session.reconstruction = Some(recon.clone());
+                    let shared = Some(recon.clone());
+                    session.commands.send(Command::ReconstructionChanged(shared));
                     self.result = Some(recon);
                     self.result_generation = generation;
                     self.fit = None;
@@ -279,7 +281,7 @@ impl ReconstructionWorkspace {
                 self.rows.clear();
                 self.warnings.clear();
                 self.result = None;
-                session.reconstruction = None;
+                session.commands.send(Command::ReconstructionChanged(None));
                 self.fit = None;
                 self.generation += 1;
             }

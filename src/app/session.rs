@@ -141,7 +141,8 @@ pub struct Session {
     pub params: FlatParams,
     /// Vehicle, track, contact, solver and run of the dynamics, from the last preset loaded.
     pub simulation: crate::dynamics::Simulation,
-    /// The Reconstruction tab's current surface, for the other tabs (the dynamics' flat source).
+    /// The Reconstruction tab's current surface, for the other tabs (the dynamics' flat source); the app
+    /// writes it, on `Command::ReconstructionChanged`.
     pub reconstruction: Option<std::sync::Arc<crate::reconstruction::pipeline::Reconstruction>>,
     pub settings: Settings,
     pub model: FlatModel,
