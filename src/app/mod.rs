@@ -1,5 +1,5 @@
 //! The desktop explorer. `Session` holds the state; each panel and workspace is its own file with a
-//! `ui` method and owns its own state; panels ask the app for things through [`command::Command`]s. A new
+//! `ui` method and owns its own state; panels ask the app for things through commands (`command.rs`). A new
 //! capability adds one [`Workspace`] (a tab of the central area) in a new file and one line in
 //! [`WheelflatApp::new`].
 
