@@ -208,7 +208,8 @@ fn gram_bounds(pieces: &[Piece], points: &[Vec<f64>]) -> (f64, f64) {
             point_dots[b * points.len() + a] = d;
         }
     }
-    let mut by_dof: std::collections::HashMap<usize, Vec<(usize, f64)>> = Default::default();
+    // Ordered by dof, so the bound is summed in the same order in every process (bit-for-bit repeatable).
+    let mut by_dof: std::collections::BTreeMap<usize, Vec<(usize, f64)>> = Default::default();
     for (e, p) in pieces.iter().enumerate() {
         for &(i, c) in &p.sparse {
             by_dof.entry(i).or_default().push((e, c.abs()));
