@@ -66,7 +66,7 @@ fn rows(study: &Study, threads: usize) -> Vec<String> {
     .unwrap();
     assert_eq!(end, RunEnd::Complete);
     rows.sort_by_key(|r| r.index);
-    rows.into_iter().map(|r| r.line).collect()
+    rows.into_iter().map(|r| r.line()).collect()
 }
 
 #[test]

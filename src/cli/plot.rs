@@ -16,7 +16,7 @@ pub struct PlotArgs {
     /// The figure: .png, .svg or .csv.
     #[arg(long, value_name = "FILE")]
     pub out: PathBuf,
-    /// The column to show.
+    /// The column to show: any output column of the study file (p1_kn … dt_s).
     #[arg(long, value_name = "COLUMN", default_value = "p1_kn")]
     pub value: String,
     /// For a 2-D study: curves along the named varied parameter (one per value of the other), the

@@ -195,11 +195,7 @@ fn summarise(
     progress: &Progress,
     complete: bool,
 ) -> Summary {
-    let cells: Vec<_> = table.rows.iter().map(Row::cells).collect();
-    let errors: Vec<&String> = cells
-        .iter()
-        .filter_map(|c| c.get("error").filter(|e| !e.is_empty()))
-        .collect();
+    let errors: Vec<&str> = table.rows.iter().filter_map(|r| r.error.as_deref()).collect();
     Summary {
         out: args.out.clone(),
         points: table.definition.grid.len(),
@@ -208,27 +204,20 @@ fn summarise(
         computed: progress.computed(),
         reused,
         complete,
-        gamma_clipped: cells
-            .iter()
-            .filter(|c| c.get("gamma_requested").is_some_and(|g| !g.is_empty()))
-            .count(),
+        gamma_clipped: table.rows.iter().filter(|r| r.inputs.gamma_requested.is_some()).count(),
         failed: errors.len(),
         first_error: errors.first().map(|e| e.to_string()),
-        contact_loss_onset: builtin::onsets(&table.definition.grid, &contact_loss(table, &cells)),
+        contact_loss_onset: builtin::onsets(&table.definition.grid, &contact_loss(table)),
         wall_s: progress.elapsed(),
     }
 }
 
 /// Each point's contact-loss duration (ms), None for a failed point.
-fn contact_loss(
-    table: &StudyTable,
-    cells: &[std::collections::BTreeMap<&'static str, String>],
-) -> Vec<(usize, Option<f64>)> {
+fn contact_loss(table: &StudyTable) -> Vec<(usize, Option<f64>)> {
     table
         .rows
         .iter()
-        .zip(cells)
-        .map(|(r, c)| (r.index, c.get("contact_loss_ms").and_then(|v| v.parse().ok())))
+        .map(|r| (r.index, r.figures.contact_loss_ms))
         .collect()
 }
 

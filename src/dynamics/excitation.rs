@@ -59,6 +59,23 @@ impl InputMode {
     }
 }
 
+impl std::fmt::Display for InputMode {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for InputMode {
+    type Err = String;
+
+    fn from_str(name: &str) -> Result<Self, String> {
+        Self::by_name(name).ok_or_else(|| {
+            let names: Vec<&str> = Self::ALL.iter().map(|m| m.name()).collect();
+            format!("'{}' is not one of {}", crate::files::quote(name), names.join(", "))
+        })
+    }
+}
+
 #[derive(Clone)]
 pub enum FlatSource {
     /// A smooth wheel (no flat).

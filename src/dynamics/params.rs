@@ -523,6 +523,38 @@ impl From<ImpactPositionFields> for ImpactPosition {
     }
 }
 
+/// The name on the command line, in a study's `impact-at` axis and its `impact_at` column: `support`,
+/// `midspan` or the fraction of the span (its range is `validate::impact_at`'s to check).
+impl std::str::FromStr for ImpactPosition {
+    type Err = String;
+
+    fn from_str(text: &str) -> Result<Self, String> {
+        match text {
+            "support" => Ok(ImpactPosition::Support),
+            "midspan" => Ok(ImpactPosition::Midspan),
+            _ => text
+                .parse()
+                .map(|fraction| ImpactPosition::Fraction { fraction })
+                .map_err(|_| {
+                    format!(
+                        "'{}' is not support, midspan or a fraction of the span",
+                        crate::files::quote(text)
+                    )
+                }),
+        }
+    }
+}
+
+impl std::fmt::Display for ImpactPosition {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ImpactPosition::Support => f.write_str("support"),
+            ImpactPosition::Midspan => f.write_str("midspan"),
+            ImpactPosition::Fraction { fraction } => write!(f, "{fraction}"),
+        }
+    }
+}
+
 impl ImpactPosition {
     /// Fraction of the span after a support, 0 … 1.
     pub fn fraction(self) -> f64 {

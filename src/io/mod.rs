@@ -10,6 +10,7 @@ pub mod run_export;
 pub mod run_record;
 pub mod study_figure;
 pub mod study_file;
+pub mod study_row;
 pub mod surface_export;
 pub mod surface_import;
 

@@ -3,7 +3,7 @@
 //! numeric axes. The CLI's `plot` and the explorer's study panel draw and export the same figure.
 
 use super::figure::{Figure, Series, SeriesKind};
-use super::study_file::{COLUMNS, StudyTable};
+use super::study_file::{RowFigures, StudyTable};
 use crate::studies::{Axis, Value};
 
 /// Colours of successive curves (Tableau 10).
@@ -28,8 +28,8 @@ pub enum Layout {
     Curves { along: usize },
 }
 
-/// Columns a figure can show: the numeric outputs of a study file, `p1_kn` … `dip_angle_mrad`.
-pub const VALUE_COLUMNS: &[&str] = COLUMNS.split_at(10).1.split_at(8).0;
+/// Columns a figure can show: every output column of a study file (the fields of its figures).
+pub const VALUE_COLUMNS: &[&str] = RowFigures::COLUMNS;
 
 /// The figure of `value` (one of [`VALUE_COLUMNS`]) over the study's grid. Points not yet computed or
 /// failed are left out (gaps in curves, blank cells).
@@ -53,7 +53,7 @@ pub fn study_figure_indexed(
     let grid = &table.definition.grid;
     let mut values = vec![f64::NAN; grid.len()];
     for row in &table.rows {
-        if let Some(v) = row.cells().get(value).and_then(|v| v.parse::<f64>().ok()) {
+        if let Some(v) = row.figures.value(value) {
             values[row.index] = v;
         }
     }

@@ -7,11 +7,10 @@
 //! a merge of shards give the same bytes.
 
 use super::atomic::{WriteError, write_atomic};
-use super::figure::csv_field;
-use super::run_record::{RunFigures, RunInputs};
-use crate::dynamics::params::ImpactPosition;
-use crate::studies::{Grid, PointInputs, PointResult};
-use crate::units::{m_to_mm, n_to_kn};
+use super::run_record::RunInputs;
+pub use super::study_row::{COLUMNS, Row, RowFigures, RowInputs, row_mismatch};
+use super::study_row::{read_rows, write_rows};
+use crate::studies::Grid;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::io::Write;
@@ -19,37 +18,6 @@ use std::path::{Path, PathBuf};
 
 /// What the first line of a study file starts with.
 const MARK: &str = "# wheelflat-study ";
-
-/// The columns, inputs first, then the run's figures (named like `simulate --json`), then `error`.
-pub const COLUMNS: [&str; 27] = [
-    "index",
-    "key",
-    "speed_kmh",
-    "depth_mm",
-    "alpha",
-    "beta",
-    "gamma",
-    "gamma_requested",
-    "model",
-    "impact_at",
-    "input",
-    "preset",
-    "p1_kn",
-    "p1_time_ms",
-    "min_force_kn",
-    "contact_loss_ms",
-    "static_load_kn",
-    "p2_kn",
-    "p2_jenkins_kn",
-    "dip_angle_mrad",
-    "contact_shift_mm",
-    "p1_min_over_positions_kn",
-    "impact_at_p1_min",
-    "dofs",
-    "steps",
-    "dt_s",
-    "error",
-];
 
 /// Everything a study is made of; two files belong to the same study when their definitions are equal.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -92,130 +60,32 @@ pub enum StudyFileError {
     Write(#[from] WriteError),
 }
 
-/// One row as text, with its point index.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Row {
-    pub index: usize,
-    pub line: String,
-}
-
-impl Row {
-    /// The row of a finished point.
-    pub fn of(result: &PointResult, p2_cutoff_hz: f64) -> Self {
-        let mut cells = input_cells(result.index, &result.key, &result.inputs);
-        match &result.outcome {
-            Ok(summary) => {
-                let f = RunFigures::new(summary, p2_cutoff_hz);
-                cells.extend(
-                    [
-                        f.p1_kn,
-                        f.p1_time_ms,
-                        f.min_force_kn,
-                        f.contact_loss_ms,
-                        f.static_load_kn,
-                        f.p2_kn,
-                    ]
-                    .map(|x| x.to_string()),
-                );
-                cells.push(f.p2_jenkins_kn.map_or(String::new(), |x| x.to_string()));
-                cells.push(f.dip_angle_mrad.to_string());
-                cells.push(f.contact_shift_mm.to_string());
-                match &result.sweep {
-                    Some(sw) => {
-                        cells.push(n_to_kn(sw.p1_min).to_string());
-                        cells.push(sw.at_min.to_string());
-                    }
-                    None => cells.extend([String::new(), String::new()]),
-                }
-                cells.push(f.dofs.to_string());
-                cells.push(f.steps.to_string());
-                cells.push(f.dt_s.to_string());
-                cells.push(String::new());
-            }
-            Err(e) => {
-                cells.extend(std::iter::repeat_n(String::new(), COLUMNS.len() - cells.len() - 1));
-                cells.push(csv_field(&e.replace(['\n', '\r'], " ")));
-            }
-        }
-        Row {
-            index: result.index,
-            line: cells.join(","),
-        }
-    }
-
-    /// A row of the point's inputs alone (its figures empty): what a row of that point must start with.
-    pub fn of_inputs(index: usize, key: &str, inputs: &PointInputs) -> Self {
-        let mut cells = input_cells(index, key, inputs);
-        cells.resize(COLUMNS.len(), String::new());
-        Row {
-            index,
-            line: cells.join(","),
-        }
-    }
-
-    /// The row's cells by column name (the error unquoted).
-    pub fn cells(&self) -> BTreeMap<&'static str, String> {
-        let mut parts: Vec<String> = self.line.splitn(COLUMNS.len(), ',').map(str::to_string).collect();
-        if let Some(last) = parts.last_mut()
-            && last.starts_with('"')
-        {
-            *last = last.trim_matches('"').replace("\"\"", "\"");
-        }
-        COLUMNS.into_iter().zip(parts).collect()
-    }
-}
-
-/// The cells of a point's index, key and inputs, the first columns of its row.
-fn input_cells(index: usize, key: &str, i: &PointInputs) -> Vec<String> {
-    let p = &i.params;
-    let impact = match i.impact_at {
-        ImpactPosition::Support => "support".to_string(),
-        ImpactPosition::Midspan => "midspan".to_string(),
-        ImpactPosition::Fraction { fraction } => fraction.to_string(),
-    };
-    vec![
-        index.to_string(),
-        key.to_string(),
-        i.speed_kmh.to_string(),
-        m_to_mm(p.depth).to_string(),
-        p.alpha.to_string(),
-        p.beta.to_string(),
-        p.gamma.to_string(),
-        i.gamma_requested.map_or(String::new(), |g| g.to_string()),
-        i.model.clone(),
-        impact,
-        i.input.name().to_string(),
-        // Cells are split at commas (only the last, the error, may be quoted).
-        i.preset.replace(',', ";"),
-    ]
-}
-
-/// Columns of a row that its point's index and grid decide.
-const INPUT_COLUMNS: usize = 12;
-
-/// Why `row` is not the row of the point `expected` (from [`Row::of_inputs`]) describes, if it is
-/// not: the first of its key and input columns that differs. With an impact sweep the impact
-/// position is a result, not an input, and is not compared.
-pub fn row_mismatch(row: &Row, expected: &Row, impact_sweep: bool) -> Option<String> {
-    let (found, wanted) = (row.cells(), expected.cells());
-    COLUMNS[..INPUT_COLUMNS]
-        .iter()
-        .filter(|c| !(impact_sweep && **c == "impact_at"))
-        .find(|c| found.get(*c) != wanted.get(*c))
-        .map(|c| {
-            let cell = |m: &BTreeMap<&str, String>| crate::files::quote(m.get(c).map_or("", String::as_str));
-            format!(
-                "{c} is '{}' in the file, '{}' for this point",
-                cell(&found),
-                cell(&wanted)
-            )
-        })
-}
-
 /// The text of a study file's head: the definition line and the column names.
 pub fn head(definition: &StudyDefinition) -> String {
     let json = serde_json::to_string(definition).expect("a study definition always serialises");
     format!("{MARK}{json}\n{}\n", COLUMNS.join(","))
+}
+
+/// Why a column line is not this version's, if it is not: the first column that differs.
+fn layout_difference(columns: &str) -> Option<String> {
+    let found: Vec<&str> = columns.split(',').collect();
+    if found == *COLUMNS {
+        return None;
+    }
+    let at = found.iter().zip(COLUMNS.iter()).position(|(a, b)| a != b);
+    let which = match at {
+        Some(c) => format!(
+            "column {} is '{}', expected '{}'",
+            c + 1,
+            crate::files::quote(found[c]),
+            COLUMNS[c]
+        ),
+        None => format!("{} columns, expected {}", found.len(), COLUMNS.len()),
+    };
+    Some(format!(
+        "not the column layout of this wheelflat's study files ({which}); expected the columns {}",
+        COLUMNS.join(",")
+    ))
 }
 
 /// A study file as read: its definition and its rows in file order.
@@ -256,31 +126,15 @@ impl StudyTable {
             .grid
             .check()
             .map_err(|e| format(1, format!("the study definition: {e}")))?;
-        if lines.get(1).copied() != Some(COLUMNS.join(",").as_str()) {
-            return Err(format(2, format!("expected the columns {}", COLUMNS.join(","))));
+        let columns = lines.get(1).copied().unwrap_or_default();
+        if let Some(why) = layout_difference(columns) {
+            return Err(format(2, why));
         }
-        let total = definition.grid.len();
-        let mut rows = Vec::with_capacity(lines.len().saturating_sub(2));
-        for (n, line) in lines.iter().enumerate().skip(2) {
-            let index = line
-                .split(',')
-                .next()
-                .and_then(|i| i.parse::<usize>().ok())
-                .filter(|&i| i < total)
-                .ok_or_else(|| {
-                    format(
-                        n + 1,
-                        format!("no point index 0 … {} at the start of the row", total - 1),
-                    )
-                })?;
-            if line.splitn(COLUMNS.len(), ',').count() != COLUMNS.len() {
-                return Err(format(n + 1, format!("expected {} columns", COLUMNS.len())));
-            }
-            rows.push(Row {
-                index,
-                line: line.to_string(),
-            });
-        }
+        // The rows: what follows the second newline, up to the last one.
+        let body_start = text.match_indices('\n').nth(1).map_or(text.len(), |(i, _)| i + 1);
+        let body_end = text.rfind('\n').map_or(0, |i| i + 1).max(body_start);
+        let rows = read_rows(&text[body_start..body_end], 3, definition.grid.len())
+            .map_err(|(line, message)| format(line, message))?;
         Ok(Self { definition, rows })
     }
 
@@ -290,13 +144,10 @@ impl StudyTable {
         rows.sort_by_key(|r| r.index);
         rows.dedup_by_key(|r| r.index);
         let head = head(&self.definition);
+        let rows: Vec<Row> = rows.into_iter().cloned().collect();
         write_atomic(path, |w| {
             w.write_all(head.as_bytes())?;
-            for row in rows {
-                w.write_all(row.line.as_bytes())?;
-                w.write_all(b"\n")?;
-            }
-            Ok(())
+            write_rows(w, &rows)
         })?;
         Ok(())
     }
@@ -354,8 +205,14 @@ impl StudyWriter {
                 }
             }
             for (index, mut rows) in by_point {
-                rows.sort_by(|a, b| a.line.cmp(&b.line));
-                rows.dedup_by(|a, b| a.line == b.line);
+                // Rows are the same when their text is (a NaN cell equals itself).
+                let mut texts: Vec<Vec<String>> = Vec::new();
+                rows.retain(|r| {
+                    let text = r.texts();
+                    let new = !texts.contains(&text);
+                    texts.push(text);
+                    new
+                });
                 if rows.len() == 1 {
                     table.rows.extend(rows);
                 } else {
@@ -393,9 +250,7 @@ impl StudyWriter {
 
     /// Appends one row and flushes it to the file.
     pub fn append(&mut self, row: &Row) -> std::io::Result<()> {
-        let mut line = row.line.clone();
-        line.push('\n');
-        self.file.write_all(line.as_bytes())?;
+        self.file.write_all(row.line().as_bytes())?;
         self.file.flush()
     }
 
@@ -451,10 +306,10 @@ fn first_difference(a: &serde_json::Value, b: &serde_json::Value, path: String) 
 pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<StudyTable, StudyFileError> {
     let (first, rest) = inputs.split_first().ok_or(StudyFileError::NothingToMerge)?;
     let mut table = StudyTable::read(first)?;
-    let mut seen: BTreeMap<usize, (String, PathBuf)> = table
+    let mut seen: BTreeMap<usize, (Vec<String>, PathBuf)> = table
         .rows
         .iter()
-        .map(|r| (r.index, (r.line.clone(), first.clone())))
+        .map(|r| (r.index, (r.texts(), first.clone())))
         .collect();
     for path in rest {
         let other = StudyTable::read(path)?;
@@ -468,8 +323,8 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<StudyTable, StudyFileErro
         }
         // Rows follow the definition line and the column names, one per line (a read refuses others).
         for (k, row) in other.rows.into_iter().enumerate() {
-            if let Some((line, from)) = seen.get(&row.index) {
-                if *line != row.line {
+            if let Some((texts, from)) = seen.get(&row.index) {
+                if *texts != row.texts() {
                     return Err(StudyFileError::Format {
                         path: path.clone(),
                         line: k + 3,
@@ -478,7 +333,7 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<StudyTable, StudyFileErro
                 }
                 continue;
             }
-            seen.insert(row.index, (row.line.clone(), path.clone()));
+            seen.insert(row.index, (row.texts(), path.clone()));
             table.rows.push(row);
         }
     }
