@@ -3,11 +3,11 @@
 //! approach, the force, the peak pressure and the patch; optionally one position's pressure field.
 
 use super::contact::PairArgs;
-use super::run_options::{self, Input, RunArgs, RunOptions, resolve};
+use super::run_options::{self, RunArgs, RunOptions, resolve};
 use super::{FlatArgs, ShapeArgs};
 use crate::contact::halfspace::{Elastic, Grid};
 use crate::contact::rolling::{FlatDeviation, RollPoint, RollingOptions, roll};
-use crate::dynamics::FlatSource;
+use crate::dynamics::{FlatSource, InputMode};
 use crate::io::atomic::write_atomic;
 use crate::io::run_record::FlatRecord;
 use crate::units::{m_to_mm, mm_to_m};
@@ -286,7 +286,7 @@ pub fn run(args: &RollArgs, out: &mut dyn Write) -> anyhow::Result<()> {
             shape: f.shape.clone(),
             model: f.model.clone(),
             surface: f.surface.clone(),
-            input: Input::RadiusDeviation,
+            input: InputMode::RadiusDeviation,
             impact_at: None,
             dt: None,
             section_mm: None,

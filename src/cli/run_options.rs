@@ -55,8 +55,8 @@ pub struct RunOptions {
     /// paper's), the wheel centre's trajectory over a rigid rail from the geometry, or a normal contact
     /// spread over strips across the tread, each with its own section's radius deviation, or the
     /// non-Hertzian normal contact on the elastic half-space over the whole patch.
-    #[arg(long, value_enum, default_value_t = Input::RadiusDeviation)]
-    pub input: Input,
+    #[arg(long, value_enum, default_value_t = InputMode::RadiusDeviation)]
+    pub input: InputMode,
     /// Where the wheel lands: support, midspan, or a fraction of the span after a support (0 … 1);
     /// default the preset's run.impact_at.
     #[arg(long = "impact-at", value_name = "AT", value_parser = parse_impact_at)]
@@ -89,22 +89,14 @@ pub struct RunOptions {
     pub rail: Option<String>,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum Input {
-    RadiusDeviation,
-    Trajectory,
-    MultiStrip,
-    HalfSpace,
-}
+/// `--input` takes the mode's own names.
+impl ValueEnum for InputMode {
+    fn value_variants<'a>() -> &'a [Self] {
+        &InputMode::ALL
+    }
 
-impl From<Input> for InputMode {
-    fn from(input: Input) -> Self {
-        match input {
-            Input::RadiusDeviation => InputMode::RadiusDeviation,
-            Input::Trajectory => InputMode::Trajectory,
-            Input::MultiStrip => InputMode::MultiStrip,
-            Input::HalfSpace => InputMode::HalfSpace,
-        }
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        Some(clap::builder::PossibleValue::new(self.name()))
     }
 }
 
@@ -177,18 +169,9 @@ fn parse_hertz(text: &str) -> Result<HertzCoefficient, String> {
 }
 
 fn parse_impact_at(text: &str) -> Result<ImpactPosition, String> {
-    match text {
-        "support" => Ok(ImpactPosition::Support),
-        "midspan" => Ok(ImpactPosition::Midspan),
-        _ => {
-            let fraction: f64 = text
-                .parse()
-                .map_err(|_| format!("'{text}' is not support, midspan or a fraction of the span"))?;
-            let at = ImpactPosition::Fraction { fraction };
-            validate::impact_at(at).map_err(|e| e.to_string())?;
-            Ok(at)
-        }
-    }
+    let at = text.parse()?;
+    validate::impact_at(at).map_err(|e| e.to_string())?;
+    Ok(at)
 }
 
 /// The run the options describe.
@@ -227,13 +210,13 @@ pub fn resolve(args: &RunArgs) -> anyhow::Result<Resolved> {
         wheelflat_version: RunInputs::this_version(),
         preset: resolved,
         flat: record,
-        input: o.input.into(),
+        input: o.input,
         section_mm,
         speed_kmh: o.speed_kmh,
     };
     let flat = FlatInput {
         source,
-        mode: o.input.into(),
+        mode: o.input,
         lateral_offset: mm_to_m(section_mm),
     };
     Ok(Resolved { inputs, flat, choice })

@@ -26,8 +26,10 @@ use crate::units::m_to_mm;
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
+/// How the flat enters the contact. Its names (presets, study files, the command line) are
+/// [`InputMode::name`]'s: serde, `FromStr`, `Display` and the command line's `ValueEnum` all use it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
+#[serde(into = "&'static str", try_from = "String")]
 pub enum InputMode {
     #[default]
     RadiusDeviation,
@@ -62,6 +64,20 @@ impl InputMode {
 impl std::fmt::Display for InputMode {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(self.name())
+    }
+}
+
+impl From<InputMode> for &'static str {
+    fn from(mode: InputMode) -> Self {
+        mode.name()
+    }
+}
+
+impl TryFrom<String> for InputMode {
+    type Error = String;
+
+    fn try_from(name: String) -> Result<Self, String> {
+        name.parse()
     }
 }
 
@@ -517,6 +533,25 @@ fn centre_drop(dr: &[f64], start: f64, step: f64, radius: f64) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_input_mode_has_one_name_in_json_text_and_back() {
+        // The names presets and study files have always used.
+        let names = ["radius-deviation", "trajectory", "multi-strip", "half-space"];
+        for (mode, name) in InputMode::ALL.into_iter().zip(names) {
+            assert_eq!(serde_json::to_string(&mode).unwrap(), format!("\"{name}\""));
+            assert_eq!(serde_json::from_str::<InputMode>(&format!("\"{name}\"")).unwrap(), mode);
+            assert_eq!(
+                (mode.to_string(), name.parse::<InputMode>()),
+                (name.to_string(), Ok(mode))
+            );
+        }
+        let err = serde_json::from_str::<InputMode>("\"hertz\"").unwrap_err().to_string();
+        assert!(
+            err.contains("'hertz' is not one of radius-deviation, trajectory, multi-strip, half-space"),
+            "{err}"
+        );
+    }
 
     fn chord(depth: f64, radius: f64) -> FlatInput {
         FlatInput {

@@ -631,3 +631,25 @@ impl Side {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::ImpactPosition;
+
+    #[test]
+    fn an_impact_position_reads_back_from_its_text() {
+        let cases = [
+            ("support", ImpactPosition::Support),
+            ("midspan", ImpactPosition::Midspan),
+            ("0.25", ImpactPosition::Fraction { fraction: 0.25 }),
+            ("0", ImpactPosition::Fraction { fraction: 0.0 }),
+        ];
+        for (text, at) in cases {
+            assert_eq!((text.parse(), at.to_string()), (Ok(at), text.to_string()));
+        }
+        assert_eq!(
+            "beside".parse::<ImpactPosition>(),
+            Err("'beside' is not support, midspan or a fraction of the span".to_string())
+        );
+    }
+}

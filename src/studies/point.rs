@@ -233,14 +233,7 @@ impl StudyBase {
 
 fn impact(value: &Value) -> Result<ImpactPosition, String> {
     let at = match value {
-        Value::Name(n) if n == "support" => ImpactPosition::Support,
-        Value::Name(n) if n == "midspan" => ImpactPosition::Midspan,
-        Value::Name(n) => {
-            return Err(format!(
-                "impact-at '{}' is not support, midspan or a fraction",
-                quote(n)
-            ));
-        }
+        Value::Name(n) => n.parse().map_err(|e| format!("impact-at {e}"))?,
         Value::Number(fraction) => ImpactPosition::Fraction { fraction: *fraction },
     };
     validate::impact_at(at).map_err(|e| e.to_string())?;
