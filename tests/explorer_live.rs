@@ -260,3 +260,39 @@ fn a_click_on_a_study_map_opens_that_run_in_the_dynamics_tab() {
     assert_close(h.state().session.params.depth, 0.5e-3);
     assert!(number(&cell(&h, "P1")) > number(&cell(&h, "static load")));
 }
+
+#[test]
+fn the_studies_show_box_offers_every_output_column_and_no_input() {
+    let mut h = explorer(false);
+    h.get_by_label("Studies").click();
+    h.run_steps(3);
+    h.get_by_role_and_label(Role::ComboBox, "Show").click();
+    h.run_steps(4);
+    // The output columns of a study file, by hand.
+    let outputs = [
+        "p1_kn",
+        "p1_time_ms",
+        "min_force_kn",
+        "contact_loss_ms",
+        "static_load_kn",
+        "p2_kn",
+        "p2_jenkins_kn",
+        "dip_angle_mrad",
+        "contact_shift_mm",
+        "p1_min_over_positions_kn",
+        "impact_at_p1_min",
+        "dofs",
+        "steps",
+        "dt_s",
+    ];
+    for name in outputs {
+        assert!(h.query_all_by_label(name).count() >= 1, "{name} is not offered");
+    }
+    for name in ["input", "preset", "model", "error"] {
+        assert_eq!(h.query_all_by_label(name).count(), 0, "{name} is offered");
+    }
+    h.get_by_label("dip_angle_mrad").click();
+    h.run_steps(3);
+    let shown = h.get_by_role_and_label(Role::ComboBox, "Show");
+    assert_eq!(shown.accesskit_node().value().unwrap_or_default(), "dip_angle_mrad");
+}

@@ -102,8 +102,8 @@ fn a_file_of_the_current_layout_resumes_and_merges_byte_for_byte() {
     assert!(out.status.success(), "{}", stderr(&out));
     assert_eq!(std::fs::read_to_string(d.join("m.csv")).unwrap(), partial);
 
-    // The resume keeps both rows (the failed one too) and computes only point 2.
-    std::fs::write(d.join("s.csv"), &partial).unwrap();
+    // The resume keeps both rows (the failed one too), drops a row cut short and computes only point 2.
+    std::fs::write(d.join("s.csv"), format!("{partial}2,speed_kmh=300,300,0.")).unwrap();
     let out = wheelflat(d, &args);
     let text = stderr(&out);
     assert!(!out.status.success(), "a study with a failed point exited 0");

@@ -104,12 +104,14 @@ impl StudyTable {
             line,
             message,
         };
-        let mut lines: Vec<&str> = text.split('\n').collect();
-        // The piece after the last newline is empty in a whole file and a cut-short row otherwise.
-        lines.pop();
-        let first = lines
-            .first()
-            .ok_or_else(|| format(1, "empty file, not a study file".into()))?;
+        // What follows the last newline is empty in a whole file and a cut-short row otherwise.
+        let whole = &text[..text.rfind('\n').map_or(0, |i| i + 1)];
+        if whole.is_empty() {
+            return Err(format(1, "empty file, not a study file".into()));
+        }
+        // The definition, the column names, the rows.
+        let mut lines = whole.splitn(3, '\n');
+        let first = lines.next().unwrap_or_default();
         let json = first.strip_prefix(MARK).ok_or_else(|| {
             format(
                 1,
@@ -126,14 +128,10 @@ impl StudyTable {
             .grid
             .check()
             .map_err(|e| format(1, format!("the study definition: {e}")))?;
-        let columns = lines.get(1).copied().unwrap_or_default();
-        if let Some(why) = layout_difference(columns) {
+        if let Some(why) = layout_difference(lines.next().unwrap_or_default()) {
             return Err(format(2, why));
         }
-        // The rows: what follows the second newline, up to the last one.
-        let body_start = text.match_indices('\n').nth(1).map_or(text.len(), |(i, _)| i + 1);
-        let body_end = text.rfind('\n').map_or(0, |i| i + 1).max(body_start);
-        let rows = read_rows(&text[body_start..body_end], 3, definition.grid.len())
+        let rows = read_rows(lines.next().unwrap_or_default(), 3, definition.grid.len())
             .map_err(|(line, message)| format(line, message))?;
         Ok(Self { definition, rows })
     }
