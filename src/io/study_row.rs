@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 use std::sync::LazyLock;
 
 /// A cell's text as written, and the value read back from it.
-pub trait Cell: Sized {
+trait Cell: Sized {
     fn text(&self) -> String;
     fn parse(text: &str) -> Result<Self, String>;
 }
@@ -79,7 +79,7 @@ impl<T: Cell> Cell for Option<T> {
 }
 
 /// A figure as a number to plot.
-pub trait Number {
+trait Number {
     fn number(&self) -> Option<f64>;
 }
 
