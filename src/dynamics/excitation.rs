@@ -26,13 +26,16 @@ use crate::units::m_to_mm;
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
-/// How the flat enters the contact. Its names (presets, study files, the command line) are
-/// [`InputMode::name`]'s: serde, `FromStr`, `Display` and the command line's `ValueEnum` all use it.
+/// How the flat enters the contact. The default is the wheel-centre trajectory: within 4–17 % of the
+/// half-space reference on the shipped flats, always on the high side, at the cost of a Hertz run (the
+/// README's table); the paper's radius deviation is up to twice the reference over a sharp flat.
+/// Its names (presets, study files, the command line) are [`InputMode::name`]'s: serde, `FromStr`,
+/// `Display` and the command line's `ValueEnum` all use it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(into = "&'static str", try_from = "String")]
 pub enum InputMode {
-    #[default]
     RadiusDeviation,
+    #[default]
     Trajectory,
     MultiStrip,
     HalfSpace,
