@@ -29,8 +29,10 @@ use std::sync::Arc;
 /// How the flat enters the contact. The default is the wheel-centre trajectory: within 4–17 % of the
 /// half-space reference on the shipped flats, always on the high side, at the cost of a Hertz run (the
 /// README's table); the paper's radius deviation is up to twice the reference over a sharp flat.
+/// Its names (presets, study files, the command line) are [`InputMode::name`]'s: serde, `FromStr`,
+/// `Display` and the command line's `ValueEnum` all use it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
+#[serde(into = "&'static str", try_from = "String")]
 pub enum InputMode {
     RadiusDeviation,
     #[default]
@@ -59,6 +61,37 @@ impl InputMode {
 
     pub fn by_name(name: &str) -> Option<Self> {
         Self::ALL.into_iter().find(|m| m.name() == name)
+    }
+}
+
+impl std::fmt::Display for InputMode {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl From<InputMode> for &'static str {
+    fn from(mode: InputMode) -> Self {
+        mode.name()
+    }
+}
+
+impl TryFrom<String> for InputMode {
+    type Error = String;
+
+    fn try_from(name: String) -> Result<Self, String> {
+        name.parse()
+    }
+}
+
+impl std::str::FromStr for InputMode {
+    type Err = String;
+
+    fn from_str(name: &str) -> Result<Self, String> {
+        Self::by_name(name).ok_or_else(|| {
+            let names: Vec<&str> = Self::ALL.iter().map(|m| m.name()).collect();
+            format!("'{}' is not one of {}", crate::files::quote(name), names.join(", "))
+        })
     }
 }
 
@@ -503,6 +536,25 @@ fn centre_drop(dr: &[f64], start: f64, step: f64, radius: f64) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_input_mode_has_one_name_in_json_text_and_back() {
+        // The names presets and study files have always used.
+        let names = ["radius-deviation", "trajectory", "multi-strip", "half-space"];
+        for (mode, name) in InputMode::ALL.into_iter().zip(names) {
+            assert_eq!(serde_json::to_string(&mode).unwrap(), format!("\"{name}\""));
+            assert_eq!(serde_json::from_str::<InputMode>(&format!("\"{name}\"")).unwrap(), mode);
+            assert_eq!(
+                (mode.to_string(), name.parse::<InputMode>()),
+                (name.to_string(), Ok(mode))
+            );
+        }
+        let err = serde_json::from_str::<InputMode>("\"hertz\"").unwrap_err().to_string();
+        assert!(
+            err.contains("'hertz' is not one of radius-deviation, trajectory, multi-strip, half-space"),
+            "{err}"
+        );
+    }
 
     fn chord(depth: f64, radius: f64) -> FlatInput {
         FlatInput {
