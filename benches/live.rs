@@ -6,7 +6,7 @@
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use std::time::Duration;
-use wheelflat::dynamics::{Control, InputMode};
+use wheelflat::dynamics::{Control, RunSpec, Speed};
 use wheelflat::io::preset::default_dynamics;
 use wheelflat::studies::Progress;
 use wheelflat::studies::live::{LiveFigures, LiveInputs, LiveRunner, default_curve_kmh, readout};
@@ -16,11 +16,7 @@ use wheelflat::studies::run_points;
 fn default_inputs() -> LiveInputs {
     let preset = default_dynamics();
     LiveInputs {
-        sim: preset.simulation(),
-        params: preset.params(),
-        mode: InputMode::RadiusDeviation,
-        lateral_offset: 0.0,
-        speed_kmh: 200.0,
+        spec: RunSpec::new(preset.simulation(), preset.params(), Speed::from_kmh(200.0)),
         curve_kmh: default_curve_kmh(),
     }
 }
@@ -57,7 +53,7 @@ fn live_benches(c: &mut Criterion) {
     let mut after_step = |runner: &mut LiveRunner, done: &dyn Fn(&LiveFigures) -> bool| {
         step += 1;
         let mut next = inputs.clone();
-        next.params.depth = if step.is_multiple_of(2) { 0.6e-3 } else { 0.65e-3 };
+        next.spec.params.depth = if step.is_multiple_of(2) { 0.6e-3 } else { 0.65e-3 };
         runner.start(next);
         while !runner.figures().is_some_and(|f| done(&f)) {
             std::thread::sleep(Duration::from_micros(200));

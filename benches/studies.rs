@@ -5,10 +5,10 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use std::time::Duration;
-use wheelflat::dynamics::{Control, InputMode, Simulation};
+use wheelflat::dynamics::{Control, RunSpec, Simulation, Speed};
 use wheelflat::geometry::FlatParams;
 use wheelflat::studies::builtin::axes;
-use wheelflat::studies::{Axis, FlatChoice, Grid, Progress, Study, StudyBase, run_points};
+use wheelflat::studies::{Axis, Grid, Progress, Study, StudyBase, run_points};
 
 fn map_study() -> Study {
     let grid = Grid::new(
@@ -21,17 +21,16 @@ fn map_study() -> Study {
     .unwrap();
     Study {
         base: StudyBase {
-            sim: Simulation::default(),
-            // The shipped default flat: the edge-worn 0.6 mm flat, β = 2.
-            params: FlatParams {
-                beta: 2.0,
-                gamma: 0.8,
-                ..FlatParams::default()
-            },
-            flat: FlatChoice::Model,
-            mode: InputMode::RadiusDeviation,
-            lateral_offset: 0.0,
-            speed: 120.0 / 3.6,
+            spec: RunSpec::new(
+                Simulation::default(),
+                // The shipped default flat: the edge-worn 0.6 mm flat, β = 2.
+                FlatParams {
+                    beta: 2.0,
+                    gamma: 0.8,
+                    ..FlatParams::default()
+                },
+                Speed::from_kmh(120.0),
+            ),
             presets: Vec::new(),
             preset_name: "default".into(),
             impact_sweep: None,

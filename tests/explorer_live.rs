@@ -43,7 +43,7 @@ fn settled(h: &mut App) -> LiveFigures {
         let r = runner(h);
         !r.computing()
             && r.figures()
-                .is_some_and(|f| f.complete && f.inputs.params == h.state().session.params)
+                .is_some_and(|f| f.complete && f.inputs.spec.params == h.state().session.params)
     });
     step_until(h, "end of every live thread", |h| runner(h).alive() == 0);
     runner(h).figures().unwrap()
@@ -85,7 +85,7 @@ fn a_slider_step_changes_the_readout() {
         readout(h).is_some_and(|r| r != before) && h.query_by_label_contains("stale").is_none()
     });
     let figures = settled(&mut h);
-    assert_close(figures.inputs.params.depth, 0.9e-3);
+    assert_close(figures.inputs.spec.params.depth, 0.9e-3);
     assert!(readout(&h).unwrap().starts_with(&p1_text(&figures)));
     assert!(h.query_by_label("up to date").is_some());
     // The deeper flat hits harder.
@@ -119,7 +119,7 @@ fn a_burst_of_slider_steps_leaves_only_the_last_result() {
         cancelled.elapsed()
     );
     let figures = settled(&mut h);
-    assert_close(figures.inputs.params.depth, 0.65e-3);
+    assert_close(figures.inputs.spec.params.depth, 0.65e-3);
     assert!(readout(&h).unwrap().starts_with(&p1_text(&figures)));
     assert!(h.query_by_label("up to date").is_some());
     h.run_steps(5);
@@ -144,7 +144,7 @@ fn the_toggle_stops_the_updates() {
     // On again: the figures catch up with the sliders.
     h.get_by_role_and_label(Role::CheckBox, "live").click();
     let caught_up = settled(&mut h);
-    assert_close(caught_up.inputs.params.depth, 0.9e-3);
+    assert_close(caught_up.inputs.spec.params.depth, 0.9e-3);
     assert_ne!(readout(&h).unwrap(), shown);
 }
 

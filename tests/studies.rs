@@ -4,7 +4,7 @@
 mod support;
 
 use std::sync::atomic::{AtomicUsize, Ordering};
-use wheelflat::dynamics::{Control, simulate};
+use wheelflat::dynamics::{Control, RunSpec, Speed, simulate};
 use wheelflat::io::preset::Preset;
 use wheelflat::io::run_record::{FlatRecord, RunInputs};
 use wheelflat::io::study_file::{Row, StudyDefinition, StudyTable, StudyWriter};
@@ -19,12 +19,7 @@ fn small_study(dir: &std::path::Path) -> (Study, StudyDefinition) {
     .unwrap();
     let study = Study {
         base: StudyBase {
-            sim: preset.simulation(),
-            params: preset.params(),
-            flat: FlatChoice::Model,
-            mode: Default::default(),
-            lateral_offset: 0.0,
-            speed: 30.0,
+            spec: RunSpec::new(preset.simulation(), preset.params(), Speed::from_mps(30.0)),
             presets: Vec::new(),
             preset_name: preset.name.clone(),
             impact_sweep: None,
@@ -33,7 +28,7 @@ fn small_study(dir: &std::path::Path) -> (Study, StudyDefinition) {
     };
     let base = RunInputs {
         wheelflat_version: RunInputs::this_version(),
-        preset: preset.clone().with_simulation(&study.base.sim),
+        preset: preset.clone().with_simulation(&study.base.spec.sim),
         flat: FlatRecord::Model,
         input: Default::default(),
         section_mm: 0.0,
@@ -78,12 +73,12 @@ fn thread_count_does_not_change_the_results_and_points_are_single_runs() {
     assert_eq!(one.len(), 6);
     assert_eq!(one, two);
     // Point 3 (160 km/h, edge-worn) against a run built by hand.
-    let mut sim = study.base.sim.clone();
-    sim.run.impact_at = study.base.sim.run.impact_at;
+    let mut sim = study.base.spec.sim.clone();
+    sim.run.impact_at = study.base.spec.sim.run.impact_at;
     let params = wheelflat::geometry::FlatParams {
         beta: 2.0,
         gamma: 0.8,
-        ..study.base.params
+        ..study.base.spec.params
     };
     let flat = wheelflat::dynamics::FlatInput {
         source: FlatChoice::Model.source(&params).unwrap(),
@@ -180,13 +175,13 @@ fn an_impact_sweep_reports_the_highest_and_lowest_p1_of_its_single_runs() {
     let result = study.compute(0, &Control::default()).unwrap();
     let sweep = result.sweep.unwrap();
     let flat = wheelflat::dynamics::FlatInput {
-        source: FlatChoice::Model.source(&study.base.params).unwrap(),
+        source: FlatChoice::Model.source(&study.base.spec.params).unwrap(),
         mode: Default::default(),
         lateral_offset: 0.0,
     };
     let singles: Vec<(f64, f64)> = (0..4)
         .map(|k| {
-            let mut sim = study.base.sim.clone();
+            let mut sim = study.base.spec.sim.clone();
             let fraction = k as f64 / 4.0;
             sim.run.impact_at = wheelflat::dynamics::ImpactPosition::Fraction { fraction };
             let p1 = simulate(&sim, &flat, 160.0 / 3.6, &Control::default())

@@ -13,15 +13,14 @@ use super::jobs::{Outcome, Task};
 use super::run_request::RunRequest;
 use super::session::{Level, Session};
 use crate::dynamics::{
-    DynamicsError, FlatInput, FlatSource, Receptance, RunOutput, Simulation, TrackParams, receptance, simulate,
+    DynamicsError, FlatInput, FlatSource, Receptance, RunOutput, Simulation, TrackParams, receptance,
 };
 use crate::io::figure::{Figure, FigureFormat};
 use crate::io::run_export::write_run_csv;
 use crate::io::run_record::RunInputs;
-use crate::units::{kmh_to_mps, ms_to_s, n_to_kn, s_to_ms, s_to_us};
+use crate::units::{ms_to_s, n_to_kn, s_to_ms, s_to_us};
 use animation::{Animation, sample_at};
 use egui::RichText;
-pub use setup::FlatChoice;
 use setup::Setup;
 use std::f64::consts::PI;
 use std::path::PathBuf;
@@ -134,31 +133,34 @@ impl Default for DynamicsWorkspace {
 }
 
 impl DynamicsWorkspace {
-    fn start(&mut self, ctx: &egui::Context, session: &Session) {
-        let sim = self.setup.simulation();
-        let flat = self
+    fn start(&mut self, ctx: &egui::Context, session: &mut Session) {
+        let spec = self
             .setup
-            .flat_input(&session.model.surface, session.reconstruction.as_ref());
-        let speed = kmh_to_mps(self.setup.speed_kmh);
-        let (s, f) = (sim.clone(), flat.clone());
-        self.run
-            .start_controlled(ctx, move |control| simulate(&s, &f, speed, control));
+            .run_setup()
+            .spec(&session.params, session.reconstruction.as_ref());
+        let flat = match spec.input() {
+            Ok(flat) => flat,
+            Err(e) => return self.fail(session, e),
+        };
+        let description = self.setup.describe();
         self.pending = Some(Started {
-            inputs: self.setup.record(&session.params, &sim),
-            sim,
-            flat,
-            description: self.setup.describe(),
+            inputs: RunInputs::of(&spec, "explorer run", &description),
+            sim: spec.sim.clone(),
+            flat: flat.clone(),
+            description,
         });
+        self.run
+            .start_controlled(ctx, move |control| spec.simulate(&flat, control));
         self.status = Status::Running;
     }
 
     /// Sets up and starts the run another tab asks for, on its flat's parameters (moved into the
     /// feasible domain, or kept, as the sliders do and say).
     fn open(&mut self, ctx: &egui::Context, session: &mut Session, request: &RunRequest) {
-        if request.params != session.params {
-            session.set_params(request.params);
+        if request.spec.params != session.params {
+            session.set_params(request.spec.params);
         }
-        let matched = self.setup.open(request);
+        let matched = self.setup.open(&request.spec);
         self.start(ctx, session);
         if !matched {
             session.inform(

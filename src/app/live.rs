@@ -4,10 +4,10 @@
 //! impact position. They follow every change of the flat on a worker (`studies::live`); a click on the
 //! curve opens that run in the Dynamics tab.
 
-use super::dynamics::FlatChoice;
 use super::plotting::{self, PALETTE};
-use super::run_request::{RunRequest, RunSetup};
+use super::run_request::RunRequest;
 use super::session::Session;
+use crate::dynamics::{FlatChoice, Speed};
 use crate::io::figure::{Figure, Series, SeriesKind};
 use crate::studies::live::{Curve, LiveFigures, LiveInputs, LiveRunner, Readout, default_curve_kmh};
 use crate::units::{n_to_kn, s_to_ms};
@@ -31,12 +31,12 @@ struct Shown {
 
 impl LivePanel {
     pub fn ui(&mut self, ui: &mut egui::Ui, session: &mut Session) {
+        // The Dynamics tab's set-up with the sliders' flat, at the readout's speed.
+        let mut spec = session.dynamics_setup.spec(&session.params, None);
+        spec.flat = FlatChoice::Model;
+        spec.speed = Speed::from_kmh(session.settings.live_speed_kmh);
         let wanted = LiveInputs {
-            sim: session.dynamics_setup.sim.clone(),
-            params: session.params,
-            mode: session.dynamics_setup.mode,
-            lateral_offset: session.dynamics_setup.lateral_offset,
-            speed_kmh: session.settings.live_speed_kmh,
+            spec,
             curve_kmh: default_curve_kmh(),
         };
         let runner = session.live.get_or_insert_with(|| {
@@ -267,16 +267,9 @@ fn curve_plot(ui: &mut egui::Ui, figures: Option<&LiveFigures>, faded: Option<&L
         .iter()
         .filter(|p| p.outcome.is_ok())
         .min_by(|a, b| (a.speed_kmh - at.x).abs().total_cmp(&(b.speed_kmh - at.x).abs()))?;
-    Some(RunRequest {
-        setup: RunSetup {
-            sim: f.inputs.sim.clone(),
-            mode: f.inputs.mode,
-            lateral_offset: f.inputs.lateral_offset,
-        },
-        speed_kmh: nearest.speed_kmh,
-        params: f.inputs.params,
-        flat: FlatChoice::Current,
-    })
+    let mut spec = f.inputs.spec.clone();
+    spec.speed = Speed::from_kmh(nearest.speed_kmh);
+    Some(RunRequest { spec })
 }
 
 #[cfg(test)]

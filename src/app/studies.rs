@@ -7,17 +7,17 @@ use super::Workspace;
 use super::export::export_figure;
 use super::jobs::{Outcome, Task};
 use super::plotting;
-use super::run_request::{RunRequest, RunSetup};
+use super::run_request::RunRequest;
 use super::session::{Level, Session};
 use crate::dynamics::Control;
+use crate::dynamics::Speed;
 use crate::io::figure::Figure;
 use crate::io::figure::SeriesKind;
 use crate::io::preset::Preset;
-use crate::io::run_record::{FlatRecord, RunInputs};
+use crate::io::run_record::RunInputs;
 use crate::io::study_figure::{Layout, VALUE_COLUMNS, study_figure, study_figure_indexed};
 use crate::io::study_file::{Row, StudyDefinition, StudyTable};
-use crate::studies::{Axis, FlatChoice, Grid, PointInputs, Progress, RunEnd, Study, StudyBase, Variable, run_points};
-use crate::units::kmh_to_mps;
+use crate::studies::{Axis, Grid, PointInputs, Progress, RunEnd, Study, StudyBase, Variable, run_points};
 use egui::RichText;
 use egui_plot::PlotPoint;
 use std::path::PathBuf;
@@ -27,12 +27,10 @@ use std::sync::{Arc, Mutex};
 struct Running {
     definition: StudyDefinition,
     rows: Arc<Mutex<Vec<Row>>>,
-    /// The inputs of each finished point, by index.
+    /// Which points have finished, by index.
     points: Arc<Mutex<Vec<Option<PointInputs>>>>,
-    /// What every point runs on.
-    setup: RunSetup,
-    /// The simulations a `preset` axis names.
-    presets: Vec<(String, crate::dynamics::Simulation)>,
+    /// The study, for the run of a clicked point.
+    study: Study,
     progress: Arc<Progress>,
 }
 
@@ -85,25 +83,17 @@ impl StudiesWorkspace {
                 presets.push((name.to_string(), preset.simulation()));
             }
         }
-        let sim = session.simulation.clone();
+        // The Dynamics tab's set-up, at this tab's speed for the points that do not vary it.
+        let mut spec = session
+            .dynamics_setup
+            .spec(&session.params, session.reconstruction.as_ref());
+        spec.speed = Speed::from_kmh(self.speed_kmh);
+        let record = RunInputs::of(&spec, "explorer", "the explorer's current parameters");
         let base = StudyBase {
-            sim: sim.clone(),
-            params: session.params,
-            flat: FlatChoice::Model,
-            mode: Default::default(),
-            lateral_offset: 0.0,
-            speed: kmh_to_mps(self.speed_kmh),
+            spec,
             presets,
             preset_name: "explorer".into(),
             impact_sweep: None,
-        };
-        let record = RunInputs {
-            wheelflat_version: RunInputs::this_version(),
-            preset: Preset::new("explorer", "the explorer's current parameters", &session.params).with_simulation(&sim),
-            flat: FlatRecord::Model,
-            input: base.mode,
-            section_mm: 0.0,
-            speed_kmh: self.speed_kmh,
         };
         Ok((
             Study {
@@ -128,17 +118,12 @@ impl StudiesWorkspace {
         };
         let rows = Arc::new(Mutex::new(Vec::new()));
         let points = Arc::new(Mutex::new(vec![None; study.grid.len()]));
-        let setup = RunSetup {
-            sim: study.base.sim.clone(),
-            mode: study.base.mode,
-            lateral_offset: study.base.lateral_offset,
-        };
-        let study_presets = study.base.presets.clone();
+        let clicked = study.clone();
         let progress = Arc::new(Progress::default());
         progress.start(0, study.grid.len());
         let (sink_rows, sink_points, worker_progress) = (Arc::clone(&rows), Arc::clone(&points), Arc::clone(&progress));
         let threads = (self.threads > 0).then_some(self.threads);
-        let p2_cutoff = study.base.sim.run.p2_cutoff_hz;
+        let p2_cutoff = study.base.spec.sim.run.p2_cutoff_hz;
         let wake = ctx.clone();
         self.task.start_controlled(ctx, move |control: &Control| {
             let all: Vec<usize> = (0..study.grid.len()).collect();
@@ -159,13 +144,11 @@ impl StudiesWorkspace {
             })
             .map_err(|e| e.to_string())
         });
-        let presets = study_presets;
         self.current = Some(Running {
             definition,
             rows,
             points,
-            setup,
-            presets,
+            study: clicked,
             progress,
         });
         self.status = "running".into();
@@ -223,9 +206,12 @@ impl StudiesWorkspace {
                 }
             }
         }
+        let index = best?.1;
         let points = c.points.lock().unwrap_or_else(|e| e.into_inner());
-        let point = points.get(best?.1)?.as_ref()?;
-        Some(RunRequest::of_point(&c.setup, &c.presets, point))
+        points.get(index)?.as_ref()?;
+        Some(RunRequest {
+            spec: c.study.spec(index).ok()?,
+        })
     }
 
     fn setup_ui(&mut self, ui: &mut egui::Ui, session: &mut Session) {

@@ -2,11 +2,12 @@
 //! and wear stages, as a table in the shape of the paper's Table 4 with the margins at its speeds.
 
 use crate::dynamics::Control;
+use crate::dynamics::{RunSpec, Speed};
 use crate::io::preset::{self, Preset};
 use crate::studies::limits::{LimitRow, LimitsRequest, speed_limits};
 use crate::studies::point::model_names;
-use crate::studies::{Axis, FlatChoice, StudyBase, Variable};
-use crate::units::{kmh_to_mps, kn_to_n, n_to_kn};
+use crate::studies::{Axis, StudyBase, Variable};
+use crate::units::{kn_to_n, n_to_kn};
 use clap::Args;
 use serde::Serialize;
 use std::io::Write;
@@ -137,12 +138,7 @@ pub fn run(args: &LimitsArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     }
     let request = LimitsRequest {
         base: StudyBase {
-            params: preset.params(),
-            sim,
-            flat: FlatChoice::Model,
-            mode: Default::default(),
-            lateral_offset: 0.0,
-            speed: kmh_to_mps(100.0),
+            spec: RunSpec::new(sim, preset.params(), Speed::from_kmh(100.0)),
             presets: Vec::new(),
             preset_name: preset.name.clone(),
             impact_sweep: args.impact_sweep.map(usize::from),

@@ -328,7 +328,8 @@ pub fn run(args: &RollArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         (0.0..0.5).contains(&args.poisson),
         "[0, 0.5)",
     )?;
-    let flat = deviation(resolved.flat.source, f.model.as_deref())?;
+    let source = resolved.spec.input().map_err(anyhow::Error::msg)?.source;
+    let flat = deviation(source, f.model.as_deref())?;
     let positions_mm = match &args.positions_mm {
         Some(text) => parse_positions(text)?,
         None => {
@@ -416,7 +417,7 @@ pub fn run(args: &RollArgs, out: &mut dyn Write) -> anyhow::Result<()> {
             "d = {} mm, α = {}, β = {}, γ = {}",
             i.depth_mm, i.alpha, i.beta, i.gamma
         ),
-        FlatRecord::Baseline { model } => format!("{model} of d = {} mm", i.depth_mm),
+        FlatRecord::Baseline { model } => format!("{} of d = {} mm", model.name(), i.depth_mm),
         FlatRecord::Surface { file } => file.display().to_string(),
         FlatRecord::Reconstruction => "the explorer's reconstruction".to_string(),
         FlatRecord::None => "none (smooth wheel)".to_string(),

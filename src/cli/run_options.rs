@@ -2,13 +2,13 @@
 //! with the command line's changes, and the flat on the wheel.
 
 use super::{FlatArgs, ShapeArgs};
-use crate::dynamics::params::{HertzCoefficient, ImpactPosition, SectionRule};
-use crate::dynamics::{FlatInput, InputMode, Simulation, validate};
+use crate::dynamics::params::{HertzCoefficient, ImpactPosition, ProfileSource, SectionRule};
+use crate::dynamics::{FlatChoice, InputMode, Overrides, RunSpec, Simulation, Speed, Surface, SurfaceOrigin, validate};
+use crate::geometry::baselines::{MODEL_NAMES, Table1};
 use crate::geometry::{FlatParams, FlatSurface};
 use crate::io::preset::{self, Preset};
-use crate::io::run_record::{FlatRecord, RunInputs};
+use crate::io::run_record::RunInputs;
 use crate::io::surface_import::SurfaceGrid;
-use crate::studies::FlatChoice;
 use crate::units::{kmh_to_mps, mm_to_m, mps_to_kmh};
 use clap::parser::ValueSource;
 use clap::{ArgMatches, Args, FromArgMatches, ValueEnum};
@@ -191,13 +191,11 @@ fn parse_impact_at(text: &str) -> Result<ImpactPosition, String> {
     }
 }
 
-/// The run the options describe.
+/// The run the options describe, and its record.
 pub struct Resolved {
+    pub spec: RunSpec,
     /// The record of the run: the resolved preset, the flat, the input mode, section and speed.
     pub inputs: RunInputs,
-    pub flat: FlatInput,
-    /// What the wheel carries, for runs that change the flat's parameters.
-    pub choice: FlatChoice,
 }
 
 /// The run the options describe: the preset with the command line's changes, and the flat.
@@ -213,55 +211,42 @@ pub fn resolve(args: &RunArgs) -> anyhow::Result<Resolved> {
         o.speed_kmh,
         mps_to_kmh(validate::MAX_SPEED)
     );
-    let sim = simulation_of(&base, o)?;
+    let sim = simulation_of(&base, &overrides(o))?;
     let params = flat_params(&base.params(), args);
     let section_mm = o.section_mm.unwrap_or(0.0);
     anyhow::ensure!(
         section_mm.is_finite(),
         "--section-mm {section_mm} is not a finite number"
     );
-    let (choice, record) = flat_choice(args, &params)?;
-    let source = choice.source(&params).map_err(anyhow::Error::msg)?;
-    let resolved = Preset::new(&base.name, &base.description, &params).with_simulation(&sim);
-    let inputs = RunInputs {
-        wheelflat_version: RunInputs::this_version(),
-        preset: resolved,
-        flat: record,
-        input: o.input.into(),
-        section_mm,
-        speed_kmh: o.speed_kmh,
-    };
-    let flat = FlatInput {
-        source,
-        mode: o.input.into(),
-        lateral_offset: mm_to_m(section_mm),
-    };
-    Ok(Resolved { inputs, flat, choice })
+    let flat = flat_choice(args, &params)?;
+    let mut spec = RunSpec::new(sim, params, Speed::from_kmh(o.speed_kmh));
+    spec.flat = flat;
+    spec.mode = o.input.into();
+    spec.lateral_offset = mm_to_m(section_mm);
+    spec.input().map_err(anyhow::Error::msg)?;
+    let inputs = RunInputs::of(&spec, &base.name, &base.description);
+    Ok(Resolved { spec, inputs })
 }
 
-/// The simulation of `preset` with the command line's run options in its place.
-pub fn simulation_of(preset: &Preset, o: &RunOptions) -> anyhow::Result<Simulation> {
-    let mut sim = preset.simulation();
-    if let Some(dt) = o.dt {
-        sim.solver.dt = dt;
+/// The command line's changes to a preset's simulation. Made once: the profile files it names are
+/// read once, whichever presets it is laid over.
+pub fn overrides(o: &RunOptions) -> Overrides {
+    Overrides {
+        dt: o.dt,
+        impact_at: o.impact_at,
+        section: o.follow_contact.then_some(SectionRule::ContactPoint),
+        hertz: o.hertz,
+        wheel: o.wheel.as_deref().map(ProfileSource::named),
+        rail: o.rail.as_deref().map(ProfileSource::named),
+        ..Overrides::default()
     }
-    if let Some(at) = o.impact_at {
-        sim.run.impact_at = at;
-    }
-    if o.follow_contact {
-        sim.contact.section = SectionRule::ContactPoint;
-    }
-    if let Some(g) = o.hertz {
-        sim.contact.hertz = g;
-    }
-    if let Some(wheel) = &o.wheel {
-        sim.contact.profiles.wheel = wheel.clone();
-    }
-    if let Some(rail) = &o.rail {
-        sim.contact.profiles.rail = rail.clone();
-    }
-    validate::simulation(&sim).map_err(|e| anyhow::anyhow!("preset '{}': {e}", preset.name))?;
-    Ok(sim)
+}
+
+/// The simulation of `preset` with the command line's changes in its place.
+pub fn simulation_of(preset: &Preset, overrides: &Overrides) -> anyhow::Result<Simulation> {
+    overrides
+        .apply(&preset.simulation())
+        .map_err(|e| anyhow::anyhow!("preset '{}': {e}", preset.name))
 }
 
 /// The preset's flat with each flat option given on the command line in its place.
@@ -279,7 +264,7 @@ fn flat_params(base: &FlatParams, args: &RunArgs) -> FlatParams {
     }
 }
 
-fn flat_choice(args: &RunArgs, params: &FlatParams) -> anyhow::Result<(FlatChoice, FlatRecord)> {
+fn flat_choice(args: &RunArgs, params: &FlatParams) -> anyhow::Result<FlatChoice> {
     let o = &args.options;
     if let Some(file) = &o.surface {
         // The file is the whole flat; only the wheel radius, which it does not hold, comes from outside.
@@ -287,22 +272,24 @@ fn flat_choice(args: &RunArgs, params: &FlatParams) -> anyhow::Result<(FlatChoic
             anyhow::bail!("{flag} does not apply with --surface (the file is the flat)");
         }
         let grid = SurfaceGrid::load(file, params.wheel_radius)?;
-        let record = FlatRecord::Surface { file: file.clone() };
-        return Ok((FlatChoice::Surface(Arc::new(grid)), record));
+        return Ok(FlatChoice::Surface(Surface {
+            geometry: Arc::new(grid),
+            origin: SurfaceOrigin::File(file.clone()),
+        }));
     }
     FlatSurface::new(params)?;
     let Some(name) = &o.model else {
-        return Ok((FlatChoice::Model, FlatRecord::Model));
+        return Ok(FlatChoice::Model);
     };
     anyhow::ensure!(
         o.section_mm.is_none(),
         "--section-mm applies only to the flat itself or a --surface, not to --model"
     );
     if name == "none" {
-        return Ok((FlatChoice::None, FlatRecord::None));
+        return Ok(FlatChoice::None);
     }
-    Ok((
-        FlatChoice::Baseline(name.clone()),
-        FlatRecord::Baseline { model: name.clone() },
-    ))
+    match Table1::by_name(name) {
+        Some(model) => Ok(FlatChoice::Baseline(model)),
+        None => anyhow::bail!("unknown model '{name}': use {} or none", MODEL_NAMES.join(", ")),
+    }
 }

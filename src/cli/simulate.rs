@@ -2,10 +2,9 @@
 //! with the resolved inputs so that the run can be repeated, and optionally the time histories as CSV.
 
 use super::run_options::{Resolved, RunArgs, resolve};
-use crate::dynamics::{self, Control, FlatInput, RunOutput};
+use crate::dynamics::{self, Control, FlatInput, RunOutput, RunSpec};
 use crate::io::run_export::write_run_csv;
 use crate::io::run_record::{FlatRecord, RunFigures, RunInputs};
-use crate::units::kmh_to_mps;
 use clap::Args;
 use serde::Serialize;
 use std::io::{IsTerminal, Write};
@@ -36,10 +35,9 @@ struct Report<'a> {
 }
 
 pub fn run(args: &SimulateArgs, out: &mut dyn Write) -> anyhow::Result<()> {
-    let o = &args.run.options;
-    let Resolved { inputs, flat, .. } = resolve(&args.run)?;
-    let sim = inputs.preset.simulation();
-    let output = run_with_progress(&sim, &flat, kmh_to_mps(o.speed_kmh))?;
+    let Resolved { spec, inputs } = resolve(&args.run)?;
+    let flat = spec.input().map_err(anyhow::Error::msg)?;
+    let output = run_with_progress(&spec, &flat)?;
     if let Some(path) = &args.out {
         write_run_csv(path, &inputs, &output.histories)?;
     }
@@ -47,7 +45,7 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         eprintln!("warning: {w}");
     }
     let report = Report {
-        figures: RunFigures::new(&output.summary, sim.run.p2_cutoff_hz),
+        figures: RunFigures::new(&output.summary, spec.sim.run.p2_cutoff_hz),
         warnings: &output.summary.warnings,
         inputs: &inputs,
     };
@@ -65,14 +63,10 @@ const QUIET_FOR: Duration = Duration::from_secs(1);
 
 /// Runs the simulation, with a watcher that shows its progress on stderr when that is a terminal and
 /// the run takes longer than [`QUIET_FOR`].
-fn run_with_progress(
-    sim: &dynamics::Simulation,
-    flat: &FlatInput,
-    speed: f64,
-) -> Result<RunOutput, dynamics::DynamicsError> {
+fn run_with_progress(spec: &RunSpec, flat: &FlatInput) -> Result<RunOutput, dynamics::DynamicsError> {
     let control = Control::default();
     if !std::io::stderr().is_terminal() {
-        return dynamics::simulate(sim, flat, speed, &control);
+        return spec.simulate(flat, &control);
     }
     let done = AtomicBool::new(false);
     std::thread::scope(|scope| {
@@ -90,7 +84,7 @@ fn run_with_progress(
                 eprint!("\r{:20}\r", "");
             }
         });
-        let result = dynamics::simulate(sim, flat, speed, &control);
+        let result = spec.simulate(flat, &control);
         done.store(true, Ordering::Relaxed);
         watcher.thread().unpark();
         result
@@ -108,7 +102,7 @@ fn text_report(r: &Report<'_>, out: &mut dyn Write) -> std::io::Result<()> {
                 p.depth_mm, p.alpha, p.beta, p.gamma
             )
         }
-        FlatRecord::Baseline { model } => format!("{model} of d = {} mm", i.preset.depth_mm),
+        FlatRecord::Baseline { model } => format!("{} of d = {} mm", model.name(), i.preset.depth_mm),
         FlatRecord::Surface { file } => file.display().to_string(),
         FlatRecord::Reconstruction => "the explorer's reconstruction".to_string(),
         FlatRecord::None => "none (smooth wheel)".to_string(),

@@ -1,14 +1,13 @@
 //! `wheelflat study`: runs over a grid of one or two parameters, in parallel, appended to a study file
 //! as they finish; a rerun computes only the points the file lacks, `--shard I/N` only its share.
 
-use super::run_options::{Resolved, RunArgs, resolve, simulation_of};
+use super::run_options::{Resolved, RunArgs, overrides, resolve, simulation_of};
 use crate::dynamics::Control;
 use crate::io::preset::Preset;
 use crate::io::study_file::{Row, StudyDefinition, StudyTable, StudyWriter, row_mismatch};
 use crate::studies::builtin::{self, Onset};
 use crate::studies::grid::LARGE_GRID_POINTS;
 use crate::studies::{Axis, FlatChoice, Grid, Progress, RunEnd, Shard, Study, StudyBase, Variable, run_points};
-use crate::units::kmh_to_mps;
 use clap::Args;
 use serde::Serialize;
 use std::io::{IsTerminal, Write};
@@ -84,8 +83,8 @@ pub fn run(args: &StudyArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         "the grid has {} points, more than {LARGE_GRID_POINTS}: that is days of computing; give --large to run it anyway",
         grid.len()
     );
-    let Resolved { inputs, flat, choice } = resolve(&args.run)?;
-    if matches!(choice, FlatChoice::Surface(_))
+    let Resolved { spec, inputs } = resolve(&args.run)?;
+    if matches!(spec.flat, FlatChoice::Surface(_))
         && let Some(axis) = grid.axes.iter().find(|a| {
             matches!(
                 a.variable,
@@ -98,22 +97,18 @@ pub fn run(args: &StudyArgs, out: &mut dyn Write) -> anyhow::Result<()> {
             axis.variable.name()
         );
     }
+    let overrides = overrides(&args.run.options);
     let mut presets = Vec::new();
     for axis in grid.axes.iter().filter(|a| a.variable == Variable::Preset) {
         for name in &axis.values {
             let preset = Preset::find(&name.to_string())?;
-            presets.push((name.to_string(), simulation_of(&preset, &args.run.options)?));
+            presets.push((name.to_string(), simulation_of(&preset, &overrides)?));
         }
     }
     let impact_sweep = args.impact_sweep.map(usize::from);
     let study = Study {
         base: StudyBase {
-            sim: inputs.preset.simulation(),
-            params: inputs.preset.params(),
-            flat: choice,
-            mode: flat.mode,
-            lateral_offset: flat.lateral_offset,
-            speed: kmh_to_mps(inputs.speed_kmh),
+            spec,
             presets,
             preset_name: inputs.preset.name.clone(),
             impact_sweep,
@@ -121,7 +116,7 @@ pub fn run(args: &StudyArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         grid: grid.clone(),
     };
     study.check_values()?;
-    let p2_cutoff = study.base.sim.run.p2_cutoff_hz;
+    let p2_cutoff = study.base.spec.sim.run.p2_cutoff_hz;
     let definition = StudyDefinition {
         grid,
         base: inputs,

@@ -25,6 +25,7 @@ pub mod profiles;
 pub mod rail;
 pub mod receptance;
 pub mod run;
+pub mod spec;
 pub mod stability;
 pub mod statics;
 pub mod validate;
@@ -36,8 +37,10 @@ pub use params::{
     SectionRule, Side, Simulation, SolverParams, SpringDamper, StripParams, SupportLayer, TrackParams, VehicleKind,
     VehicleParams,
 };
+pub use profiles::{ContactGeometry, ProfileSource};
 pub use receptance::{Receptance, ReceptancePoint, Resonance, receptance};
-pub use run::{Control, Histories, RunOutput, RunSummary, simulate};
+pub use run::{Control, Histories, RunOutput, RunSummary, simulate, simulate_on};
+pub use spec::{FlatChoice, Overrides, RunSpec, Speed, Surface, SurfaceOrigin};
 
 #[derive(Debug, thiserror::Error)]
 pub enum DynamicsError {

@@ -5,6 +5,8 @@
 //! Defaults are the paper's CRH3C on slab track (Zhao et al., Appl. Sci. 2024, 14, 5956, Tables A1–A2).
 //! Where those tables are silent, the value and its source are given on the field.
 
+pub use super::profiles::ProfileSource;
+use crate::contact::Standard;
 use serde::{Deserialize, Serialize};
 
 /// Standard gravity, m/s².
@@ -361,9 +363,9 @@ pub enum SectionRule {
 #[serde(deny_unknown_fields, default)]
 pub struct ProfilePair {
     /// Wheel profile: LMA, LMB10, S1002, or a profile file.
-    pub wheel: String,
+    pub wheel: ProfileSource,
     /// Rail profile: CHN60, 60E1, or a profile file.
-    pub rail: String,
+    pub rail: ProfileSource,
     /// Track gauge, m, measured `gauge_depth` below the rail top.
     pub gauge: f64,
     pub gauge_depth: f64,
@@ -381,8 +383,8 @@ pub struct ProfilePair {
 impl Default for ProfilePair {
     fn default() -> Self {
         Self {
-            wheel: "LMB10".into(),
-            rail: "CHN60".into(),
+            wheel: ProfileSource::Standard(Standard::Lmb10),
+            rail: ProfileSource::Standard(Standard::Chn60),
             gauge: 1.435,
             gauge_depth: 0.014,
             cant: 1.0 / 40.0,

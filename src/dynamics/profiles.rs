@@ -12,12 +12,95 @@ use crate::contact::halfspace::{Control, SolveOptions};
 use crate::contact::hertz::{Elastic, coefficient};
 use crate::contact::lateral::Clearance;
 use crate::contact::rolling::{FlatDeviation, RollingContact, RollingError, RollingOptions};
-use crate::contact::{ProfileKind, SearchOptions, Track, TrackOptions, Wheelset, WheelsetOptions, solve};
+use crate::contact::{
+    Profile, ProfileKind, SearchOptions, Standard, Track, TrackOptions, Wheelset, WheelsetOptions, solve,
+};
 use crate::files;
-use std::sync::Arc;
+use std::sync::{Arc, Mutex, OnceLock};
 
 /// Lateral resolution of the section that follows the contact point, m.
 pub const SECTION_STEP: f64 = 0.25e-3;
+
+/// A wheel or rail profile: a built-in by name, or a file read and parsed once, by [`ProfileSource::resolve`]
+/// (which the readers of presets and options call, so a bad file fails before any run), and shared by every
+/// clone of the simulation naming it. Written (in presets and records) as the name or the path as given.
+#[derive(Debug, Clone)]
+pub enum ProfileSource {
+    Standard(Standard),
+    File(Arc<ProfileFile>),
+}
+
+/// A profile file and, once read, its profile (or why it could not be read).
+#[derive(Debug)]
+pub struct ProfileFile {
+    /// The path as given (relative to the working directory).
+    pub given: String,
+    parsed: OnceLock<Result<Profile, String>>,
+}
+
+impl ProfileSource {
+    /// The source `text` names: a built-in profile (case-insensitive), else a file, not read yet.
+    pub fn named(text: &str) -> Self {
+        match Standard::by_name(text) {
+            Some(s) => ProfileSource::Standard(s),
+            None => ProfileSource::File(Arc::new(ProfileFile {
+                given: text.to_string(),
+                parsed: OnceLock::new(),
+            })),
+        }
+    }
+
+    /// The name or path, as presets write it.
+    pub fn text(&self) -> &str {
+        match self {
+            ProfileSource::Standard(s) => s.name(),
+            ProfileSource::File(f) => &f.given,
+        }
+    }
+
+    /// The profile as a `kind` profile; a file is read on the first call only (by whichever clone), and
+    /// its error is kept. `field` names the source in errors (`contact.profiles.wheel`).
+    pub fn resolve(&self, kind: ProfileKind, field: &str) -> Result<Profile, DynamicsError> {
+        let options = ReadOptions::new(kind);
+        match self {
+            ProfileSource::Standard(s) => load(s.name(), &options, read_profile).map_err(|e| contact_error(field, e)),
+            ProfileSource::File(f) => f
+                .parsed
+                .get_or_init(|| load(&f.given, &options, read_profile).map_err(|e| e.to_string()))
+                .clone()
+                .map_err(|e| contact_error(field, e)),
+        }
+    }
+}
+
+impl PartialEq for ProfileSource {
+    /// The same built-in, or the same path.
+    fn eq(&self, other: &Self) -> bool {
+        self.text() == other.text()
+    }
+}
+
+impl serde::Serialize for ProfileSource {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.serialize_str(self.text())
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for ProfileSource {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let text = String::deserialize(deserializer)?;
+        Ok(Self::named(&text))
+    }
+}
+
+impl ProfilePair {
+    /// Reads and parses the wheel and rail profiles (once: see [`ProfileSource`]).
+    pub fn resolve(&self) -> Result<(), DynamicsError> {
+        self.wheel.resolve(ProfileKind::Wheel, "contact.profiles.wheel")?;
+        self.rail.resolve(ProfileKind::Rail, "contact.profiles.rail")?;
+        Ok(())
+    }
+}
 
 /// The flat wheelset and its track.
 pub struct Pair {
@@ -46,11 +129,8 @@ fn contact_error(what: &str, e: impl std::fmt::Display) -> DynamicsError {
 
 impl Pair {
     pub fn new(pair: &ProfilePair, radius: f64, flat_side: Side) -> Result<Self, DynamicsError> {
-        let read = read_profile;
-        let wheel = load(&pair.wheel, &ReadOptions::new(ProfileKind::Wheel), read)
-            .map_err(|e| contact_error("contact.profiles.wheel", e))?;
-        let rail = load(&pair.rail, &ReadOptions::new(ProfileKind::Rail), read)
-            .map_err(|e| contact_error("contact.profiles.rail", e))?;
+        let wheel = pair.wheel.resolve(ProfileKind::Wheel, "contact.profiles.wheel")?;
+        let rail = pair.rail.resolve(ProfileKind::Rail, "contact.profiles.rail")?;
         let track = Track::new(
             rail,
             TrackOptions {
@@ -107,6 +187,66 @@ impl Pair {
             &Elastic::default(),
         )
         .ok())
+    }
+}
+
+/// The contact geometry of the runs given it: each wheelset on its track and each clearance table,
+/// built once per distinct profiles, wheel radius and flat side (and per table step and reach) and shared
+/// by those runs, e.g. the points of one study. Building holds the lock, so concurrent runs wait for one
+/// build instead of repeating it.
+#[derive(Default)]
+pub struct ContactGeometry {
+    pairs: Mutex<Vec<Arc<PairTables>>>,
+}
+
+/// One wheelset on its track and its clearance tables.
+pub struct PairTables {
+    key: (ProfilePair, u64, Side),
+    pub pair: Pair,
+    clearances: Mutex<Vec<ClearanceEntry>>,
+}
+
+/// A clearance table by (step, gap limit, with Hertz coefficients).
+type ClearanceEntry = ((u64, u64, bool), Arc<Clearance>);
+
+impl ContactGeometry {
+    /// The wheelset of `pair` with wheels of `radius` on its track, the flat on `flat_side`.
+    pub fn tables(&self, pair: &ProfilePair, radius: f64, flat_side: Side) -> Result<Arc<PairTables>, DynamicsError> {
+        let key = (pair.clone(), radius.to_bits(), flat_side);
+        let mut pairs = self.pairs.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(t) = pairs.iter().find(|t| t.key == key) {
+            return Ok(Arc::clone(t));
+        }
+        let tables = Arc::new(PairTables {
+            pair: Pair::new(pair, radius, flat_side)?,
+            key,
+            clearances: Mutex::new(Vec::new()),
+        });
+        pairs.push(Arc::clone(&tables));
+        Ok(tables)
+    }
+
+    /// Wheelsets built so far and the clearance tables of each.
+    pub fn built(&self) -> Vec<usize> {
+        let pairs = self.pairs.lock().unwrap_or_else(|e| e.into_inner());
+        pairs
+            .iter()
+            .map(|t| t.clearances.lock().unwrap_or_else(|e| e.into_inner()).len())
+            .collect()
+    }
+}
+
+impl PairTables {
+    /// [`Pair::clearance`], built on the first call with these arguments.
+    pub fn clearance(&self, step: f64, gap_limit: f64, with_hertz: bool) -> Result<Arc<Clearance>, DynamicsError> {
+        let key = (step.to_bits(), gap_limit.to_bits(), with_hertz);
+        let mut tables = self.clearances.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some((_, c)) = tables.iter().find(|(k, _)| *k == key) {
+            return Ok(Arc::clone(c));
+        }
+        let c = Arc::new(self.pair.clearance(step, gap_limit, with_hertz)?);
+        tables.push((key, Arc::clone(&c)));
+        Ok(c)
     }
 }
 

@@ -7,7 +7,7 @@ use super::integrator::Zhai;
 use super::model::{FlatOnWheel, Model, support_positions};
 use super::params::Simulation;
 use super::params::{HertzCoefficient, SectionRule};
-use super::profiles;
+use super::profiles::{self, ContactGeometry};
 use super::receptance::equivalent_track;
 use super::statics::equilibrium;
 use super::vehicle::Vehicle;
@@ -159,13 +159,25 @@ fn place(
 
 /// One run at `speed` (m/s).
 pub fn simulate(sim: &Simulation, flat: &FlatInput, speed: f64, control: &Control) -> Result<RunOutput, DynamicsError> {
+    simulate_on(sim, flat, speed, &ContactGeometry::default(), control)
+}
+
+/// [`simulate`] taking the contact geometry of the profiles from `geometry` (built there on first use),
+/// for runs that share it.
+pub fn simulate_on(
+    sim: &Simulation,
+    flat: &FlatInput,
+    speed: f64,
+    geometry: &ContactGeometry,
+    control: &Control,
+) -> Result<RunOutput, DynamicsError> {
     let started = std::time::Instant::now();
     validate::simulation(sim)?;
     validate::speed(speed)?;
     let vehicle = Vehicle::new(&sim.vehicle);
     let flat_wheel = 2 * sim.run.flat_wheelset + sim.run.flat_side.index();
     let static_load = sim.vehicle.static_wheel_load();
-    let (excitation, hertz_g) = flat_contact(sim, flat, static_load)?;
+    let (excitation, hertz_g) = flat_contact(sim, flat, static_load, geometry)?;
     let half = excitation.as_ref().map_or(0.0, |e| e.half_length);
     let placement = place(sim, &vehicle, flat_wheel, half, speed)?;
     let dt = sim.solver.dt;
@@ -344,6 +356,7 @@ fn flat_contact(
     sim: &Simulation,
     flat: &FlatInput,
     static_load: f64,
+    geometry: &ContactGeometry,
 ) -> Result<(Option<Excitation>, f64), DynamicsError> {
     let radius = sim.vehicle.wheel_radius;
     let contact = &sim.contact;
@@ -351,11 +364,12 @@ fn flat_contact(
         let g = contact.hertz.value(radius).expect("a coefficient without profiles");
         return Ok((Excitation::new(flat, radius, None)?, g));
     }
-    let pair = profiles::Pair::new(&contact.profiles, radius, sim.run.flat_side)?;
+    let tables = geometry.tables(&contact.profiles, radius, sim.run.flat_side)?;
+    let pair = &tables.pair;
     let follow_hertz = contact.hertz == HertzCoefficient::Profiles;
     let following = match contact.section {
         SectionRule::ContactPoint => {
-            Some(pair.clearance(profiles::SECTION_STEP, profiles::section_gap_limit(flat), follow_hertz)?)
+            Some(tables.clearance(profiles::SECTION_STEP, profiles::section_gap_limit(flat), follow_hertz)?)
         }
         SectionRule::Fixed => None,
     };
@@ -379,16 +393,16 @@ fn flat_contact(
         None
     };
     let strips = if flat.mode == InputMode::MultiStrip {
-        let c = pair.clearance(contact.strips.width, contact.strips.gap_limit, false)?;
+        let c = tables.clearance(contact.strips.width, contact.strips.gap_limit, false)?;
         let stiffness = profiles::strip_stiffness(&c, g, static_load);
         Some((c, stiffness))
     } else {
         None
     };
     let across = Across {
-        following: following.as_ref().map(|c| (c, contact.profiles.tolerance)),
+        following: following.as_deref().map(|c| (c, contact.profiles.tolerance)),
         follow_hertz,
-        strips: strips.as_ref().map(|(c, k)| (c, *k)),
+        strips: strips.as_ref().map(|(c, k)| (&**c, *k)),
         half_space,
     };
     Ok((Excitation::new(flat, radius, Some(&across))?, g))

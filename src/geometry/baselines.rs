@@ -55,34 +55,81 @@ pub enum Baseline {
     },
 }
 
+/// The Table 1 models by name, as runs, records and pickers choose them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Table1 {
+    Chord,
+    Trajectory,
+    Haversine,
+    Indentation,
+    Steenbergen,
+}
+
+impl Table1 {
+    pub const ALL: [Table1; 5] = [
+        Table1::Chord,
+        Table1::Trajectory,
+        Table1::Haversine,
+        Table1::Indentation,
+        Table1::Steenbergen,
+    ];
+
+    /// The name scripts, records and study files use (the serde name).
+    pub const fn name(self) -> &'static str {
+        match self {
+            Table1::Chord => "chord",
+            Table1::Trajectory => "trajectory",
+            Table1::Haversine => "haversine",
+            Table1::Indentation => "indentation",
+            Table1::Steenbergen => "steenbergen",
+        }
+    }
+
+    pub fn by_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|m| m.name() == name)
+    }
+}
+
 /// The names scripts use for the models, in the order they are listed.
-pub const MODEL_NAMES: [&str; 5] = ["chord", "trajectory", "haversine", "indentation", "steenbergen"];
+pub const MODEL_NAMES: [&str; 5] = [
+    Table1::ALL[0].name(),
+    Table1::ALL[1].name(),
+    Table1::ALL[2].name(),
+    Table1::ALL[3].name(),
+    Table1::ALL[4].name(),
+];
 
 impl Baseline {
-    /// The model `name` (one of [`MODEL_NAMES`]) made comparable to `flat`: the same depth d. The
-    /// trajectory and Steenbergen's stage I take the length of the chord of that depth, sqrt(8·Rw·d);
-    /// the rail indentation and Steenbergen's stages II and III (chosen by the flat's stage) take the
-    /// flat's own length L = β·L0.
+    /// The model `name` (one of [`MODEL_NAMES`]) made comparable to `flat` (see [`Baseline::of`]).
     pub fn comparable(name: &str, flat: &FlatSurface) -> Option<Self> {
+        Table1::by_name(name).map(|model| Self::of(model, flat))
+    }
+
+    /// The Table 1 `model` made comparable to `flat`: the same depth d. The trajectory and
+    /// Steenbergen's stage I take the length of the chord of that depth, sqrt(8·Rw·d); the rail
+    /// indentation and Steenbergen's stages II and III (chosen by the flat's stage) take the flat's own
+    /// length L = β·L0.
+    pub fn of(model: Table1, flat: &FlatSurface) -> Self {
         let dims = flat.dims();
         let (d, rw) = (dims.depth, dims.wheel_radius);
         let chord_length = (8.0 * rw * d).sqrt();
         let length = 2.0 * flat.half_length();
-        Some(match name {
-            "chord" => Baseline::NewFlatChord {
+        match model {
+            Table1::Chord => Baseline::NewFlatChord {
                 depth: d,
                 wheel_radius: rw,
             },
-            "trajectory" => Baseline::NewFlatTrajectory {
+            Table1::Trajectory => Baseline::NewFlatTrajectory {
                 length: chord_length,
                 wheel_radius: rw,
             },
-            "haversine" => Baseline::Haversine {
+            Table1::Haversine => Baseline::Haversine {
                 depth: d,
                 wheel_radius: rw,
             },
-            "indentation" => Baseline::RailIndentation { depth: d, length },
-            "steenbergen" => {
+            Table1::Indentation => Baseline::RailIndentation { depth: d, length },
+            Table1::Steenbergen => {
                 let stage = match flat.stage() {
                     super::Stage::New => SteenbergenStage::New,
                     super::Stage::EdgeWorn => SteenbergenStage::EdgeWorn {
@@ -96,8 +143,7 @@ impl Baseline {
                     wheel_radius: rw,
                 }
             }
-            _ => return None,
-        })
+        }
     }
 
     pub fn quantity(&self) -> Quantity {

@@ -185,7 +185,10 @@ impl Preset {
             path: path.clone(),
             source,
         })?;
-        validate::simulation(&preset.simulation()).map_err(|source| PresetError::Dynamics { path, source })?;
+        let sim = preset.simulation();
+        validate::simulation(&sim)
+            .and_then(|()| sim.contact.profiles.resolve())
+            .map_err(|source| PresetError::Dynamics { path, source })?;
         Ok(preset)
     }
 

@@ -135,7 +135,7 @@ mod tests {
             wheelflat_version: RunInputs::this_version(),
             preset: crate::io::preset::default_dynamics(),
             flat: FlatRecord::Baseline {
-                model: "haversine".into(),
+                model: crate::geometry::baselines::Table1::Haversine,
             },
             input: InputMode::Trajectory,
             section_mm: 2.5,

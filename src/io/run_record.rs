@@ -4,8 +4,10 @@
 //! the speed and the wheelflat version.
 
 use super::preset::Preset;
-use crate::dynamics::{InputMode, RunSummary};
-use crate::units::{m_to_mm, n_to_kn, rad_to_mrad, s_to_ms};
+use super::surface_import::SurfaceGrid;
+use crate::dynamics::{FlatChoice, InputMode, RunSpec, RunSummary, Speed, Surface, SurfaceOrigin};
+use crate::geometry::baselines::Table1;
+use crate::units::{m_to_mm, mm_to_m, n_to_kn, rad_to_mrad, s_to_ms};
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
@@ -33,8 +35,8 @@ pub struct RunInputs {
 pub enum FlatRecord {
     /// The analytical model with the preset's parameters.
     Model,
-    /// A Table 1 model (`geometry::baselines::MODEL_NAMES`) made comparable to the preset's flat.
-    Baseline { model: String },
+    /// A Table 1 model made comparable to the preset's flat.
+    Baseline { model: Table1 },
     /// A depth map read from this file, on a wheel of the preset's `wheel_radius_mm`.
     Surface { file: PathBuf },
     /// The explorer's reconstructed surface (not stored in the record: export its depth map from the
@@ -44,10 +46,72 @@ pub enum FlatRecord {
     None,
 }
 
+impl FlatRecord {
+    /// The record of `flat`.
+    pub fn of(flat: &FlatChoice) -> Self {
+        match flat {
+            FlatChoice::Model => FlatRecord::Model,
+            FlatChoice::Baseline(model) => FlatRecord::Baseline { model: *model },
+            FlatChoice::Surface(s) => match &s.origin {
+                SurfaceOrigin::File(file) => FlatRecord::Surface { file: file.clone() },
+                SurfaceOrigin::Reconstruction => FlatRecord::Reconstruction,
+            },
+            FlatChoice::None => FlatRecord::None,
+        }
+    }
+}
+
+/// Why a record cannot be run again.
+#[derive(Debug, thiserror::Error)]
+pub enum RepeatError {
+    #[error(
+        "the run was on the explorer's reconstruction, which the record does not hold: export its depth map and give it as a surface"
+    )]
+    Reconstruction,
+    #[error(transparent)]
+    Surface(#[from] super::surface_import::SurfaceReadError),
+    #[error("the record's preset: {0}")]
+    Dynamics(#[from] crate::dynamics::DynamicsError),
+}
+
 impl RunInputs {
     /// The version of this build, for a new record.
     pub fn this_version() -> String {
         env!("CARGO_PKG_VERSION").to_string()
+    }
+
+    /// The record of `spec`, its preset under `name` with `description`.
+    pub fn of(spec: &RunSpec, name: &str, description: &str) -> Self {
+        Self {
+            wheelflat_version: Self::this_version(),
+            preset: Preset::new(name, description, &spec.params).with_simulation(&spec.sim),
+            flat: FlatRecord::of(&spec.flat),
+            input: spec.mode,
+            section_mm: m_to_mm(spec.lateral_offset),
+            speed_kmh: spec.speed.kmh(),
+        }
+    }
+
+    /// The run this record describes, to repeat it: its profile and surface files are read again.
+    pub fn spec(&self) -> Result<RunSpec, RepeatError> {
+        let sim = self.preset.simulation();
+        sim.contact.profiles.resolve()?;
+        let params = self.preset.params();
+        let flat = match &self.flat {
+            FlatRecord::Model => FlatChoice::Model,
+            FlatRecord::Baseline { model } => FlatChoice::Baseline(*model),
+            FlatRecord::Surface { file } => FlatChoice::Surface(Surface {
+                geometry: std::sync::Arc::new(SurfaceGrid::load(file, params.wheel_radius)?),
+                origin: SurfaceOrigin::File(file.clone()),
+            }),
+            FlatRecord::Reconstruction => return Err(RepeatError::Reconstruction),
+            FlatRecord::None => FlatChoice::None,
+        };
+        let mut spec = RunSpec::new(sim, params, Speed::from_kmh(self.speed_kmh));
+        spec.flat = flat;
+        spec.mode = self.input;
+        spec.lateral_offset = mm_to_m(self.section_mm);
+        Ok(spec)
     }
 
     /// The record as pretty JSON lines.

@@ -298,12 +298,11 @@ mod tests {
 
     fn test_base() -> StudyBase {
         StudyBase {
-            sim: Default::default(),
-            params: Default::default(),
-            flat: super::super::FlatChoice::Model,
-            mode: Default::default(),
-            lateral_offset: 0.0,
-            speed: 30.0,
+            spec: crate::dynamics::RunSpec::new(
+                Default::default(),
+                Default::default(),
+                crate::dynamics::Speed::from_mps(30.0),
+            ),
             presets: Vec::new(),
             preset_name: String::new(),
             impact_sweep: None,

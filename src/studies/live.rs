@@ -7,23 +7,17 @@ use super::StudyError;
 use super::grid::{Axis, Grid, Value, Variable};
 use super::point::{FlatChoice, StudyBase};
 use super::runner::{Progress, Study, run_point, run_points};
-use crate::dynamics::{Control, InputMode, RunSummary, Simulation};
-use crate::geometry::{FlatParams, FlatSurface, Stage};
-use crate::units::kmh_to_mps;
+use crate::dynamics::{Control, RunSpec, RunSummary};
+use crate::geometry::{FlatSurface, Stage};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
 
 /// What the live figures are computed for.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LiveInputs {
-    /// Vehicle, track, solver and run (with the impact position).
-    pub sim: Simulation,
-    pub params: FlatParams,
-    pub mode: InputMode,
-    /// Lateral position of the section under the contact, m.
-    pub lateral_offset: f64,
-    /// Speed of the readout, km/h.
-    pub speed_kmh: f64,
+    /// The readout's run (at the readout's speed); the flat is always the analytical flat of its
+    /// parameters (the curves compare it with its references).
+    pub spec: RunSpec,
     /// Speeds of the curves, km/h.
     pub curve_kmh: Vec<f64>,
 }
@@ -125,15 +119,11 @@ pub const LIVE_AFTER_IMPACT: f64 = 8e-3;
 impl LiveInputs {
     /// The study every live figure is a point of.
     fn base(&self) -> StudyBase {
-        let mut sim = self.sim.clone();
-        sim.run.stop_after = Some(LIVE_AFTER_IMPACT);
+        let mut spec = self.spec.clone();
+        spec.sim.run.stop_after = Some(LIVE_AFTER_IMPACT);
+        spec.flat = FlatChoice::Model;
         StudyBase {
-            sim,
-            params: self.params,
-            flat: FlatChoice::Model,
-            mode: self.mode,
-            lateral_offset: self.lateral_offset,
-            speed: kmh_to_mps(self.speed_kmh),
+            spec,
             presets: Vec::new(),
             preset_name: "explorer".into(),
             impact_sweep: None,
@@ -160,12 +150,12 @@ impl LiveInputs {
 
 /// The readout of `inputs`: the run of the flat at the readout speed; None when cancelled.
 pub fn readout(inputs: &LiveInputs, control: &Control) -> Option<Result<Readout, String>> {
-    let speed = Value::Number(inputs.speed_kmh);
-    let (point, outcome) = run_point(&inputs.base(), &[(Variable::SpeedKmh, &speed)], control)?;
+    let (point, outcome) = run_point(&inputs.base(), &[], control)?;
     Some(outcome.and_then(|output| {
         let stage = FlatSurface::new(&point.params).map_err(|e| e.to_string())?.stage();
         let s = output.summary;
-        let wheel = 2 * inputs.sim.run.flat_wheelset + inputs.sim.run.flat_side.index();
+        let sim = &inputs.spec.sim;
+        let wheel = 2 * sim.run.flat_wheelset + sim.run.flat_side.index();
         let h = &output.histories;
         let (from, to) = (s.p1_time - FORCE_WINDOW.0, s.p1_time + FORCE_WINDOW.1);
         let force = h
@@ -227,7 +217,8 @@ pub fn compute(figures: &Mutex<LiveFigures>, threads: Option<usize>, control: &C
     let n = inputs.curve_kmh.len();
     for c in 0..Curve::ALL.len() {
         // A new flat is its own Stage-I reference: the same runs.
-        if Curve::ALL[c] == Curve::StageI && (inputs.params.beta, inputs.params.gamma) == (1.0, 0.0) {
+        let params = &inputs.spec.params;
+        if Curve::ALL[c] == Curve::StageI && (params.beta, params.gamma) == (1.0, 0.0) {
             let mut f = lock(figures);
             f.curves[c] = f.curves[0].clone();
             drop(f);
@@ -410,7 +401,9 @@ impl Drop for LiveRunner {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::dynamics::{TrackParams, VehicleKind, simulate};
+    use crate::dynamics::{InputMode, Simulation, Speed, TrackParams, VehicleKind, simulate};
+    use crate::geometry::FlatParams;
+    use crate::units::kmh_to_mps;
     use std::time::{Duration, Instant};
 
     /// A quick set-up: one wheelset on a short rail, a few curve speeds.
@@ -423,16 +416,15 @@ mod tests {
             ..TrackParams::default()
         };
         sim.run.after_impact = 0.01;
+        let params = FlatParams {
+            beta: 2.0,
+            gamma: 0.8,
+            ..FlatParams::default()
+        };
+        let mut spec = RunSpec::new(sim, params, Speed::from_kmh(120.0));
+        spec.mode = InputMode::RadiusDeviation;
         LiveInputs {
-            sim,
-            params: FlatParams {
-                beta: 2.0,
-                gamma: 0.8,
-                ..FlatParams::default()
-            },
-            mode: InputMode::RadiusDeviation,
-            lateral_offset: 0.0,
-            speed_kmh: 120.0,
+            spec,
             curve_kmh: vec![60.0, 120.0, 180.0],
         }
     }
@@ -441,16 +433,16 @@ mod tests {
     fn the_shortened_run_has_the_full_runs_p1_and_contact_loss_at_every_curve_speed() {
         // The default preset's vehicle and track, its full 20 ms after the impact, the edge-worn flat.
         let mut inputs = quick();
-        inputs.sim = Simulation::default();
+        inputs.spec.sim = Simulation::default();
         for v in [20.0, 100.0, 200.0, 300.0, 400.0] {
-            inputs.speed_kmh = v;
+            inputs.spec.speed = Speed::from_kmh(v);
             let live = readout(&inputs, &Control::default()).unwrap().unwrap().summary;
             let flat = crate::dynamics::FlatInput {
-                source: FlatChoice::Model.source(&inputs.params).unwrap(),
-                mode: inputs.mode,
+                source: FlatChoice::Model.source(&inputs.spec.params).unwrap(),
+                mode: inputs.spec.mode,
                 lateral_offset: 0.0,
             };
-            let full = simulate(&inputs.sim, &flat, kmh_to_mps(v), &Control::default())
+            let full = simulate(&inputs.spec.sim, &flat, kmh_to_mps(v), &Control::default())
                 .unwrap()
                 .summary;
             assert_eq!((live.p1, live.contact_loss), (full.p1, full.contact_loss), "{v} km/h");
@@ -473,13 +465,13 @@ mod tests {
     fn the_readout_is_the_engine_run_of_the_flat() {
         let inputs = quick();
         let readout = readout(&inputs, &Control::default()).unwrap().unwrap();
-        let flat = FlatChoice::Model.source(&inputs.params).unwrap();
+        let flat = FlatChoice::Model.source(&inputs.spec.params).unwrap();
         let flat = crate::dynamics::FlatInput {
             source: flat,
-            mode: inputs.mode,
+            mode: inputs.spec.mode,
             lateral_offset: 0.0,
         };
-        let direct = simulate(&inputs.sim, &flat, kmh_to_mps(120.0), &Control::default()).unwrap();
+        let direct = simulate(&inputs.spec.sim, &flat, kmh_to_mps(120.0), &Control::default()).unwrap();
         assert_eq!(readout.summary.p1, direct.summary.p1);
         assert_eq!(readout.summary.contact_loss, direct.summary.contact_loss);
         assert_eq!(readout.stage, Stage::EdgeWorn);
@@ -525,10 +517,8 @@ mod tests {
 
     #[test]
     fn a_new_flat_is_its_own_stage_i_reference() {
-        let inputs = LiveInputs {
-            params: FlatParams::default(),
-            ..quick()
-        };
+        let mut inputs = quick();
+        inputs.spec.params = FlatParams::default();
         let figures = Mutex::new(LiveFigures::new(inputs.clone()));
         compute(&figures, Some(2), &Control::default(), &|| {});
         let f = figures.into_inner().unwrap();
@@ -553,13 +543,11 @@ mod tests {
         };
         runner.start(slow);
         wait(&runner, |r| r.figures().is_some_and(|f| f.readout.is_some()));
-        let last = LiveInputs {
-            speed_kmh: 150.0,
-            ..quick()
-        };
+        let mut last = quick();
+        last.spec.speed = Speed::from_kmh(150.0);
         runner.start(last.clone());
         // The first is cancelled and ends long before its 120 curve points would have.
-        assert_eq!(runner.previous().unwrap().inputs.speed_kmh, 120.0);
+        assert_eq!(runner.previous().unwrap().inputs.spec.speed.kmh(), 120.0);
         wait(&runner, |r| !r.computing());
         wait(&runner, |r| r.alive() == 0);
         let f = runner.figures().unwrap();

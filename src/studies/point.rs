@@ -3,46 +3,14 @@
 
 use super::grid::{Value, Variable};
 use crate::dynamics::params::ImpactPosition;
-use crate::dynamics::{FlatInput, FlatSource, InputMode, Simulation, validate};
+pub use crate::dynamics::spec::FlatChoice;
+use crate::dynamics::{FlatInput, InputMode, RunSpec, Simulation, Speed, validate};
 use crate::files::quote;
-use crate::geometry::baselines::{Baseline, MODEL_NAMES};
+use crate::geometry::baselines::{MODEL_NAMES, Table1};
 use crate::geometry::domain::gamma_bounds;
-use crate::geometry::{FlatDims, FlatGeometry, FlatParams, FlatSurface, Stage};
-use crate::units::{kmh_to_mps, mm_to_m, mps_to_kmh};
+use crate::geometry::{FlatDims, FlatParams, Stage};
+use crate::units::mm_to_m;
 use std::sync::Arc;
-
-/// What the wheel carries.
-#[derive(Clone)]
-pub enum FlatChoice {
-    /// The analytical flat of the run's parameters.
-    Model,
-    /// A Table 1 model (one of [`MODEL_NAMES`]) made comparable to the run's flat.
-    Baseline(String),
-    /// A given surface (a reconstruction), whatever the parameters.
-    Surface(Arc<dyn FlatGeometry + Send + Sync>),
-    /// A smooth wheel.
-    None,
-}
-
-impl FlatChoice {
-    /// The flat of `params`. Fails when the parameters are not a valid flat or the model is unknown.
-    pub fn source(&self, params: &FlatParams) -> Result<FlatSource, String> {
-        match self {
-            FlatChoice::None => Ok(FlatSource::None),
-            FlatChoice::Surface(surface) => Ok(FlatSource::Geometry(Arc::clone(surface))),
-            FlatChoice::Model => {
-                let surface = FlatSurface::new(params).map_err(|e| e.to_string())?;
-                Ok(FlatSource::Geometry(Arc::new(surface)))
-            }
-            FlatChoice::Baseline(name) => {
-                let surface = FlatSurface::new(params).map_err(|e| e.to_string())?;
-                Baseline::comparable(name, &surface)
-                    .map(FlatSource::Baseline)
-                    .ok_or_else(|| format!("unknown model '{name}': use {} or none", MODEL_NAMES.join(", ")))
-            }
-        }
-    }
-}
 
 /// The wear stages as the `model` axis names them, with their (β, γ): the new flat, and the shipped
 /// edge-worn (presets/edge-worn-0.6mm.json) and completely worn (presets/completely-worn-0.6mm.json,
@@ -62,18 +30,11 @@ pub fn model_names() -> Vec<&'static str> {
     names
 }
 
-/// The run every point starts from.
+/// The run every point starts from, and what its axes may name.
 #[derive(Clone)]
 pub struct StudyBase {
-    pub sim: Simulation,
-    /// The flat's parameters (also the reference a Table 1 model is made comparable to).
-    pub params: FlatParams,
-    pub flat: FlatChoice,
-    pub mode: InputMode,
-    /// Lateral position of the section under the contact, m.
-    pub lateral_offset: f64,
-    /// m/s.
-    pub speed: f64,
+    /// The base run; its contact geometry is shared by every point's run.
+    pub spec: RunSpec,
     /// The simulations the `preset` axis names (resolved by the caller, with its overrides applied).
     pub presets: Vec<(String, Simulation)>,
     /// Name of the base simulation's preset, for the `preset` column.
@@ -100,10 +61,9 @@ pub struct PointInputs {
 /// One point's run.
 #[derive(Clone)]
 pub struct PointRun {
-    pub sim: Simulation,
+    pub spec: RunSpec,
+    /// The spec's flat as the engine takes it.
     pub flat: FlatInput,
-    /// m/s.
-    pub speed: f64,
     pub inputs: PointInputs,
 }
 
@@ -114,23 +74,18 @@ impl StudyBase {
     /// The run of a point with these values; the inputs are returned even when the run cannot be
     /// built, so the failed row still says where it was.
     pub fn point(&self, assignments: &[(Variable, &Value)]) -> (PointInputs, Result<PointRun, PointError>) {
-        let mut params = self.params;
-        let mut sim = self.sim.clone();
-        let mut speed = self.speed;
+        let base = &self.spec;
+        let mut params = base.params;
+        let mut sim = base.sim.clone();
         // The axis's km/h as given, not a round trip through m/s.
-        let mut speed_kmh = mps_to_kmh(self.speed);
-        let mut flat = self.flat.clone();
-        let mut model = match &self.flat {
-            FlatChoice::Model => "flat".to_string(),
-            FlatChoice::Baseline(name) => name.clone(),
-            FlatChoice::Surface(_) => "surface".to_string(),
-            FlatChoice::None => "none".to_string(),
-        };
+        let mut speed = base.speed;
+        let mut flat = base.flat.clone();
+        let mut model = model_name(&base.flat).to_string();
         let mut problems = Vec::new();
         let mut gamma = None;
         let mut gamma_frac = None;
         let mut stage_shape = None;
-        let mut mode = self.mode;
+        let mut mode = base.mode;
         let mut preset = self.preset_name.clone();
         // A preset replaces the whole simulation: before the other axes change parts of it.
         for &(_, value) in assignments.iter().filter(|(v, _)| *v == Variable::Preset) {
@@ -156,10 +111,7 @@ impl StudyBase {
                         quote(&value.to_string())
                     )),
                 },
-                (Variable::SpeedKmh, Some(v)) => {
-                    speed = kmh_to_mps(v);
-                    speed_kmh = v;
-                }
+                (Variable::SpeedKmh, Some(v)) => speed = Speed::from_kmh(v),
                 (Variable::DepthMm, Some(d)) => params.depth = mm_to_m(d),
                 (Variable::Alpha, Some(a)) => params.alpha = a,
                 (Variable::Beta, Some(b)) => params.beta = b,
@@ -169,7 +121,7 @@ impl StudyBase {
                     Ok(at) => sim.run.impact_at = at,
                     Err(e) => problems.push(e),
                 },
-                (Variable::Model, _) => match model_choice(&value.to_string(), &self.flat) {
+                (Variable::Model, _) => match model_choice(&value.to_string(), &base.flat) {
                     Ok((choice, shape)) => {
                         model = value.to_string();
                         flat = choice;
@@ -202,11 +154,11 @@ impl StudyBase {
                 Err(e) => problems.push(e),
             }
         }
-        if let Err(e) = validate::speed(speed) {
-            problems.push(format!("speed {speed_kmh} km/h: {e}"));
+        if let Err(e) = validate::speed(speed.mps()) {
+            problems.push(format!("speed {} km/h: {e}", speed.kmh()));
         }
         let inputs = PointInputs {
-            speed_kmh,
+            speed_kmh: speed.kmh(),
             params,
             gamma_requested,
             model,
@@ -217,14 +169,18 @@ impl StudyBase {
         if !problems.is_empty() {
             return (inputs, Err(problems.join("; ")));
         }
-        let run = flat.source(&params).map(|source| PointRun {
+        let spec = RunSpec {
             sim,
-            flat: FlatInput {
-                source,
-                mode,
-                lateral_offset: self.lateral_offset,
-            },
+            params,
+            flat,
+            mode,
+            lateral_offset: base.lateral_offset,
             speed,
+            geometry: Arc::clone(&base.geometry),
+        };
+        let run = spec.input().map(|flat| PointRun {
+            spec,
+            flat,
             inputs: inputs.clone(),
         });
         (inputs, run)
@@ -247,6 +203,16 @@ fn impact(value: &Value) -> Result<ImpactPosition, String> {
     Ok(at)
 }
 
+/// The `model` name of what the wheel carries.
+pub fn model_name(flat: &FlatChoice) -> &'static str {
+    match flat {
+        FlatChoice::Model => "flat",
+        FlatChoice::Baseline(model) => model.name(),
+        FlatChoice::Surface(_) => "surface",
+        FlatChoice::None => "none",
+    }
+}
+
 /// The flat a `model` name stands for, and the (β, γ) it sets for a wear stage.
 fn model_choice(name: &str, base: &FlatChoice) -> Result<(FlatChoice, Option<(f64, f64)>), String> {
     if let Some(&(_, _, beta, gamma)) = STAGES.iter().find(|s| s.0 == name) {
@@ -259,12 +225,14 @@ fn model_choice(name: &str, base: &FlatChoice) -> Result<(FlatChoice, Option<(f6
             FlatChoice::Surface(_) => Ok((base.clone(), None)),
             _ => Err("model 'surface' needs a --surface file".into()),
         },
-        _ if MODEL_NAMES.contains(&name) => Ok((FlatChoice::Baseline(name.to_string()), None)),
-        _ => Err(format!(
-            "unknown model '{}': use {}",
-            quote(name),
-            model_names().join(", ")
-        )),
+        _ => match Table1::by_name(name) {
+            Some(model) => Ok((FlatChoice::Baseline(model), None)),
+            None => Err(format!(
+                "unknown model '{}': use {}",
+                quote(name),
+                model_names().join(", ")
+            )),
+        },
     }
 }
 
@@ -290,19 +258,16 @@ fn feasible_gamma(params: &FlatParams, requested: f64, frac: Option<f64>) -> Res
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::dynamics::FlatSource;
 
     fn base() -> StudyBase {
+        let params = FlatParams {
+            beta: 2.0,
+            gamma: 0.8,
+            ..FlatParams::default()
+        };
         StudyBase {
-            sim: Simulation::default(),
-            params: FlatParams {
-                beta: 2.0,
-                gamma: 0.8,
-                ..FlatParams::default()
-            },
-            flat: FlatChoice::Model,
-            mode: InputMode::RadiusDeviation,
-            lateral_offset: 0.0,
-            speed: kmh_to_mps(120.0),
+            spec: RunSpec::new(Simulation::default(), params, Speed::from_kmh(120.0)),
             presets: vec![(
                 "ballasted".into(),
                 Simulation {
@@ -323,8 +288,8 @@ mod tests {
         ]);
         let run = run.unwrap();
         // The preset comes first, the impact position of the other axis still applies.
-        assert_eq!(run.sim.track, crate::dynamics::TrackParams::ballasted());
-        assert_eq!(run.sim.run.impact_at, ImpactPosition::Support);
+        assert_eq!(run.spec.sim.track, crate::dynamics::TrackParams::ballasted());
+        assert_eq!(run.spec.sim.run.impact_at, ImpactPosition::Support);
         assert_eq!(inputs.preset, "ballasted");
         let (inputs, run) = base().point(&[(Variable::Input, &Value::Name("multi-strip".into()))]);
         assert_eq!(run.unwrap().flat.mode, InputMode::MultiStrip);
@@ -335,7 +300,7 @@ mod tests {
 
     #[test]
     fn gamma_is_clipped_to_the_band_and_reported() {
-        let dims = FlatDims::of(&base().params).unwrap();
+        let dims = FlatDims::of(&base().spec.params).unwrap();
         let band = gamma_bounds(&dims, 2.0).unwrap();
         let (inputs, run) = base().point(&[(Variable::Gamma, &Value::Number(0.1))]);
         assert!(run.is_ok());

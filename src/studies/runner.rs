@@ -7,7 +7,7 @@ use super::StudyError;
 use super::grid::{Grid, Point, Value, Variable};
 use super::point::{PointInputs, StudyBase};
 use crate::dynamics::params::ImpactPosition;
-use crate::dynamics::{Control, DynamicsError, FlatInput, RunOutput, RunSummary, Simulation, simulate};
+use crate::dynamics::{Control, DynamicsError, FlatInput, RunOutput, RunSpec, RunSummary};
 use rayon::prelude::*;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -59,6 +59,12 @@ impl Study {
     pub fn inputs(&self, index: usize) -> (String, PointInputs) {
         let point = self.grid.point(index);
         (point.key(&self.grid.axes), self.base.point(&self.assignments(&point)).0)
+    }
+
+    /// The run of point `index` (at its own impact position: without the sweep), or why it cannot run.
+    pub fn spec(&self, index: usize) -> Result<RunSpec, String> {
+        let point = self.grid.point(index);
+        self.base.point(&self.assignments(&point)).1.map(|run| run.spec)
     }
 
     /// Refuses a grid value with which no point can be set up (an unknown model, a depth no flat
@@ -137,18 +143,18 @@ pub fn evaluate(base: &StudyBase, assignments: &[(Variable, &Value)], control: &
         Err(e) => return Some((inputs, Err(e), None)),
         Ok(run) => run,
     };
-    let once = |sim: &Simulation| run_once(sim, &run.flat, run.speed, control).map(|r| r.map(|o| o.summary));
+    let once = |spec: &RunSpec| run_once(spec, &run.flat, control).map(|r| r.map(|o| o.summary));
     let Some(n) = base.impact_sweep else {
-        return Some((inputs, once(&run.sim)?, None));
+        return Some((inputs, once(&run.spec)?, None));
     };
     let n = n.max(1);
     let mut best: Option<(f64, RunSummary)> = None;
     let mut lowest = (f64::INFINITY, 0.0);
     for k in 0..n {
         let fraction = k as f64 / n as f64;
-        let mut sim = run.sim.clone();
-        sim.run.impact_at = ImpactPosition::Fraction { fraction };
-        let summary = match once(&sim)? {
+        let mut spec = run.spec.clone();
+        spec.sim.run.impact_at = ImpactPosition::Fraction { fraction };
+        let summary = match once(&spec)? {
             Ok(s) => s,
             Err(e) => return Some((inputs, Err(format!("impact at {fraction} of the span: {e}")), None)),
         };
@@ -180,14 +186,14 @@ pub fn run_point(
     let (inputs, run) = base.point(assignments);
     let outcome = match run {
         Err(e) => Err(e),
-        Ok(run) => run_once(&run.sim, &run.flat, run.speed, control)?,
+        Ok(run) => run_once(&run.spec, &run.flat, control)?,
     };
     Some((inputs, outcome))
 }
 
 /// One engine run; None when it was cancelled.
-fn run_once(sim: &Simulation, flat: &FlatInput, speed: f64, control: &Control) -> Option<Result<RunOutput, String>> {
-    match simulate(sim, flat, speed, control) {
+fn run_once(spec: &RunSpec, flat: &FlatInput, control: &Control) -> Option<Result<RunOutput, String>> {
+    match spec.simulate(flat, control) {
         Ok(output) => Some(Ok(output)),
         Err(DynamicsError::Cancelled) => None,
         Err(e) => Some(Err(e.to_string())),

@@ -1,20 +1,15 @@
 //! What a run is set up from: vehicle, track, speed, flat source, input mode, impact position and the
-//! solver's step, on top of the session's dynamics (from the last preset loaded), and how they become
-//! the engine's [`Simulation`] and [`FlatInput`] and the run's record.
+//! solver's step, on top of the session's dynamics (from the last preset loaded), as the [`Overrides`]
+//! laid over that simulation, and the [`RunSetup`] every tab builds its run from.
 
-use crate::app::run_request::{RunRequest, RunSetup};
+use crate::app::run_request::RunSetup;
 use crate::dynamics::{
-    FlatInput, FlatSource, HertzCoefficient, ImpactPosition, InputMode, SectionRule, Simulation, TrackParams,
-    VehicleKind,
+    HertzCoefficient, ImpactPosition, InputMode, Overrides, RunSpec, SectionRule, Simulation, TrackParams, VehicleKind,
 };
-use crate::geometry::baselines::{Baseline, MODEL_NAMES};
-use crate::geometry::{FlatParams, FlatSurface};
-use crate::io::preset::Preset;
-use crate::io::run_record::{FlatRecord, RunInputs};
-use crate::reconstruction::pipeline::Reconstruction;
+use crate::geometry::baselines::Table1;
+use crate::io::run_record::FlatRecord;
 use crate::units::{m_to_mm, mm_to_m, ms_to_s, s_to_ms, s_to_us, us_to_s};
 use egui::DragValue;
-use std::sync::Arc;
 
 /// The preset's track or a built-in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -32,27 +27,14 @@ fn vehicle_name(kind: VehicleKind) -> &'static str {
     }
 }
 
-/// Where the flat comes from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum FlatChoice {
-    /// The analytical model at the sliders' parameters.
-    Current,
-    /// A Table 1 model of the same depth (one of `MODEL_NAMES`).
-    Model(&'static str),
-    /// The Reconstruction tab's surface.
-    Reconstruction,
-    /// A smooth wheel.
-    None,
-}
-
-impl FlatChoice {
-    pub fn name(self) -> String {
-        match self {
-            FlatChoice::Current => "current parameters".into(),
-            FlatChoice::Model(name) => format!("Table 1: {name}"),
-            FlatChoice::Reconstruction => "the current reconstruction".into(),
-            FlatChoice::None => "no flat (smooth wheel)".into(),
-        }
+/// The name the set-up shows for a flat choice.
+pub fn flat_name(flat: &FlatRecord) -> String {
+    match flat {
+        FlatRecord::Model => "current parameters".into(),
+        FlatRecord::Baseline { model } => format!("Table 1: {}", model.name()),
+        FlatRecord::Reconstruction => "the current reconstruction".into(),
+        FlatRecord::Surface { file } => file.display().to_string(),
+        FlatRecord::None => "no flat (smooth wheel)".into(),
     }
 }
 
@@ -70,7 +52,7 @@ pub struct Setup {
     pub track: TrackChoice,
     pub vehicle: VehicleKind,
     pub speed_kmh: f64,
-    pub flat: FlatChoice,
+    pub flat: FlatRecord,
     pub mode: InputMode,
     impact: ImpactChoice,
     /// Fraction of the span after a support, for [`ImpactChoice::Fraction`].
@@ -94,7 +76,7 @@ impl Default for Setup {
             track: TrackChoice::Preset,
             vehicle: VehicleKind::Full,
             speed_kmh: 100.0,
-            flat: FlatChoice::Current,
+            flat: FlatRecord::Model,
             mode: InputMode::RadiusDeviation,
             impact: ImpactChoice::Midspan,
             impact_fraction: 0.25,
@@ -162,52 +144,61 @@ impl Setup {
         }
     }
 
-    /// What the other tabs read of this set-up.
+    /// What every tab builds its run from.
     pub fn run_setup(&self) -> RunSetup {
         RunSetup {
             sim: self.simulation(),
+            flat: self.flat.clone(),
             mode: self.mode,
             lateral_offset: mm_to_m(self.lateral_mm),
+            speed_kmh: self.speed_kmh,
         }
     }
 
-    /// Sets up the run `request` asks for. False when its vehicle or track is not one this set-up can
-    /// make from the session's dynamics (the run then uses the closest it can).
-    pub fn open(&mut self, request: &RunRequest) -> bool {
-        if self.simulation() != request.setup.sim {
-            self.fill_from(&request.setup.sim);
+    /// Sets up the run `spec` (another tab's). False when its vehicle or track is not one this set-up
+    /// can make from the session's dynamics (the run then uses the closest it can).
+    pub fn open(&mut self, spec: &RunSpec) -> bool {
+        if self.simulation() != spec.sim {
+            self.fill_from(&spec.sim);
         }
-        self.speed_kmh = request.speed_kmh;
-        self.flat = request.flat;
-        self.mode = request.setup.mode;
+        self.speed_kmh = spec.speed.kmh();
+        self.flat = FlatRecord::of(&spec.flat);
+        self.mode = spec.mode;
         // Through mm and back only when it moved: the field keeps its typed value.
-        if mm_to_m(self.lateral_mm) != request.setup.lateral_offset {
-            self.lateral_mm = m_to_mm(request.setup.lateral_offset);
+        if mm_to_m(self.lateral_mm) != spec.lateral_offset {
+            self.lateral_mm = m_to_mm(spec.lateral_offset);
         }
-        self.simulation() == request.setup.sim
+        self.simulation() == spec.sim
     }
 
-    /// The run's parameters: the defaults with this setup's choices.
+    /// This set-up's choices, as laid over the session's dynamics.
+    pub fn overrides(&self) -> Overrides {
+        Overrides {
+            vehicle_kind: Some(self.vehicle),
+            track: Some(self.track_params()),
+            dt: Some(us_to_s(self.dt_us)),
+            after_impact: Some(ms_to_s(self.after_impact_ms)),
+            impact_at: Some(match self.impact {
+                ImpactChoice::Support => ImpactPosition::Support,
+                ImpactChoice::Midspan => ImpactPosition::Midspan,
+                ImpactChoice::Fraction => ImpactPosition::Fraction {
+                    fraction: self.impact_fraction,
+                },
+            }),
+            section: Some(if self.follow_contact {
+                SectionRule::ContactPoint
+            } else {
+                SectionRule::Fixed
+            }),
+            hertz: Some(self.hertz),
+            wheel: None,
+            rail: None,
+        }
+    }
+
+    /// The run's parameters: the session's dynamics with this setup's choices.
     pub fn simulation(&self) -> Simulation {
-        let mut sim = self.base.clone();
-        sim.vehicle.kind = self.vehicle;
-        sim.track = self.track_params();
-        sim.solver.dt = us_to_s(self.dt_us);
-        sim.run.after_impact = ms_to_s(self.after_impact_ms);
-        sim.contact.section = if self.follow_contact {
-            SectionRule::ContactPoint
-        } else {
-            SectionRule::Fixed
-        };
-        sim.contact.hertz = self.hertz;
-        sim.run.impact_at = match self.impact {
-            ImpactChoice::Support => ImpactPosition::Support,
-            ImpactChoice::Midspan => ImpactPosition::Midspan,
-            ImpactChoice::Fraction => ImpactPosition::Fraction {
-                fraction: self.impact_fraction,
-            },
-        };
-        sim
+        self.overrides().over(&self.base)
     }
 
     /// The track the run and the receptance use.
@@ -224,45 +215,6 @@ impl Setup {
         }
     }
 
-    /// The flat as the engine takes it, made from the current flat `surface` (or the session's
-    /// `reconstruction`; without one that choice is a smooth wheel, and the set-up no longer offers it).
-    pub fn flat_input(&self, surface: &FlatSurface, reconstruction: Option<&Arc<Reconstruction>>) -> FlatInput {
-        let source = match self.flat {
-            FlatChoice::Current => FlatSource::Geometry(Arc::new(*surface)),
-            FlatChoice::Reconstruction => match reconstruction {
-                Some(r) => FlatSource::Geometry(r.clone()),
-                None => FlatSource::None,
-            },
-            FlatChoice::Model(name) => {
-                Baseline::comparable(name, surface).map_or(FlatSource::None, FlatSource::Baseline)
-            }
-            FlatChoice::None => FlatSource::None,
-        };
-        FlatInput {
-            source,
-            mode: self.mode,
-            lateral_offset: mm_to_m(self.lateral_mm),
-        }
-    }
-
-    /// What a run of this set-up records, for its CSV: `sim` and the flat `params` as a preset.
-    pub fn record(&self, params: &FlatParams, sim: &Simulation) -> RunInputs {
-        let preset = Preset::new("explorer run", &self.describe(), params).with_simulation(sim);
-        RunInputs {
-            wheelflat_version: RunInputs::this_version(),
-            preset,
-            flat: match self.flat {
-                FlatChoice::Current => FlatRecord::Model,
-                FlatChoice::Model(name) => FlatRecord::Baseline { model: name.into() },
-                FlatChoice::Reconstruction => FlatRecord::Reconstruction,
-                FlatChoice::None => FlatRecord::None,
-            },
-            input: self.mode,
-            section_mm: self.lateral_mm,
-            speed_kmh: self.speed_kmh,
-        }
-    }
-
     /// One line naming the run's vehicle, track, speed and flat.
     pub fn describe(&self) -> String {
         format!(
@@ -270,14 +222,14 @@ impl Setup {
             vehicle_name(self.vehicle),
             self.track_params().name,
             self.speed_kmh,
-            self.flat.name()
+            flat_name(&self.flat)
         )
     }
 
     /// The settings grid; `half_width` of the current flat bounds the lateral section (m).
     pub fn ui(&mut self, ui: &mut egui::Ui, half_width: f64, has_reconstruction: bool) {
-        if !has_reconstruction && self.flat == FlatChoice::Reconstruction {
-            self.flat = FlatChoice::Current;
+        if !has_reconstruction && self.flat == FlatRecord::Reconstruction {
+            self.flat = FlatRecord::Model;
         }
         let vehicles = [
             VehicleKind::Full,
@@ -286,13 +238,19 @@ impl Setup {
         ]
         .map(|k| (k, vehicle_name(k).to_string()));
         let tracks = [TrackChoice::Preset, TrackChoice::Slab, TrackChoice::Ballasted].map(|t| (t, self.track_name(t)));
-        let mut flats = vec![FlatChoice::Current];
-        flats.extend(MODEL_NAMES.iter().map(|&n| FlatChoice::Model(n)));
+        let mut flats = vec![FlatRecord::Model];
+        flats.extend(Table1::ALL.map(|model| FlatRecord::Baseline { model }));
         if has_reconstruction {
-            flats.push(FlatChoice::Reconstruction);
+            flats.push(FlatRecord::Reconstruction);
         }
-        flats.push(FlatChoice::None);
-        let flats: Vec<(FlatChoice, String)> = flats.into_iter().map(|f| (f, f.name())).collect();
+        flats.push(FlatRecord::None);
+        let flats: Vec<(FlatRecord, String)> = flats
+            .into_iter()
+            .map(|f| {
+                let name = flat_name(&f);
+                (f, name)
+            })
+            .collect();
         egui::Grid::new("dynamics setup")
             .num_columns(2)
             .striped(true)
@@ -444,13 +402,13 @@ fn row(ui: &mut egui::Ui, name: &str, tip: &str, add: impl FnOnce(&mut egui::Ui)
 }
 
 /// A combo box choosing `value` among `options` (value, shown name).
-fn combo<T: PartialEq + Copy>(ui: &mut egui::Ui, id: &str, value: &mut T, options: &[(T, String)]) -> egui::Response {
+fn combo<T: PartialEq + Clone>(ui: &mut egui::Ui, id: &str, value: &mut T, options: &[(T, String)]) -> egui::Response {
     let selected = options.iter().find(|(v, _)| v == value).map_or("", |(_, n)| n.as_str());
     egui::ComboBox::from_id_salt(id)
         .selected_text(selected)
         .show_ui(ui, |ui| {
             for (v, name) in options {
-                ui.selectable_value(value, *v, name.as_str());
+                ui.selectable_value(value, v.clone(), name.as_str());
             }
         })
         .response
@@ -461,17 +419,14 @@ mod tests {
     use super::*;
     use crate::dynamics::{TrackParams, VehicleKind};
 
-    fn request(sim: Simulation) -> RunRequest {
-        RunRequest {
-            setup: RunSetup {
-                sim,
-                mode: InputMode::Trajectory,
-                lateral_offset: 0.0,
-            },
-            speed_kmh: 160.0,
-            params: FlatParams::default(),
-            flat: FlatChoice::Model("haversine"),
-        }
+    use crate::dynamics::Speed;
+    use crate::geometry::FlatParams;
+
+    fn request(sim: Simulation) -> RunSpec {
+        let mut spec = RunSpec::new(sim, FlatParams::default(), Speed::from_kmh(160.0));
+        spec.mode = InputMode::Trajectory;
+        spec.flat = crate::dynamics::FlatChoice::Baseline(Table1::Haversine);
+        spec
     }
 
     #[test]
@@ -488,9 +443,12 @@ mod tests {
         sim.run.impact_at = ImpactPosition::Fraction { fraction: 0.3 };
         let asked = request(sim);
         assert!(setup.open(&asked));
-        assert_eq!(setup.run_setup(), asked.setup);
+        assert_eq!(setup.run_setup().spec(&asked.params, None), asked);
         assert_eq!(setup.track, TrackChoice::Ballasted);
-        assert_eq!((setup.speed_kmh, setup.flat), (160.0, FlatChoice::Model("haversine")));
+        let haversine = FlatRecord::Baseline {
+            model: Table1::Haversine,
+        };
+        assert_eq!((setup.speed_kmh, setup.flat.clone()), (160.0, haversine));
         // Back to the session's dynamics, as a study's point asks.
         assert!(setup.open(&request(Simulation::default())));
         assert_eq!(setup.simulation(), Simulation::default());
