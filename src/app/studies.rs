@@ -90,10 +90,8 @@ impl StudiesWorkspace {
         spec.speed = Speed::from_kmh(self.speed_kmh);
         let record = RunInputs::of(&spec, "explorer", "the explorer's current parameters");
         let base = StudyBase {
-            spec,
             presets,
-            preset_name: "explorer".into(),
-            impact_sweep: None,
+            ..StudyBase::new(spec, "explorer")
         };
         Ok((
             Study {

@@ -138,10 +138,8 @@ pub fn run(args: &LimitsArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     }
     let request = LimitsRequest {
         base: StudyBase {
-            spec: RunSpec::new(sim, preset.params(), Speed::from_kmh(100.0)),
-            presets: Vec::new(),
-            preset_name: preset.name.clone(),
             impact_sweep: args.impact_sweep.map(usize::from),
+            ..StudyBase::new(RunSpec::new(sim, preset.params(), Speed::from_kmh(100.0)), &preset.name)
         },
         stages,
         depths_mm: numbers(Variable::DepthMm, "--depth-mm", &args.depth_mm)?,

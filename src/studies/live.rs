@@ -122,12 +122,7 @@ impl LiveInputs {
         let mut spec = self.spec.clone();
         spec.sim.run.stop_after = Some(LIVE_AFTER_IMPACT);
         spec.flat = FlatChoice::Model;
-        StudyBase {
-            spec,
-            presets: Vec::new(),
-            preset_name: "explorer".into(),
-            impact_sweep: None,
-        }
+        StudyBase::new(spec, "explorer")
     }
 
     /// The curves as one study: the curves' models (outer) × the speeds, so that curve `c` is the

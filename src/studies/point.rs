@@ -4,7 +4,7 @@
 use super::grid::{Value, Variable};
 use crate::dynamics::params::ImpactPosition;
 pub use crate::dynamics::spec::FlatChoice;
-use crate::dynamics::{FlatInput, InputMode, RunSpec, Simulation, Speed, validate};
+use crate::dynamics::{FlatInput, InputMode, Overrides, RunSpec, Simulation, Speed, validate};
 use crate::files::quote;
 use crate::geometry::baselines::{MODEL_NAMES, Table1};
 use crate::geometry::domain::gamma_bounds;
@@ -71,12 +71,23 @@ pub struct PointRun {
 pub type PointError = String;
 
 impl StudyBase {
+    /// A study over `spec` without presets or an impact sweep; `preset_name` names its simulation in
+    /// the `preset` column.
+    pub fn new(spec: RunSpec, preset_name: &str) -> Self {
+        Self {
+            spec,
+            presets: Vec::new(),
+            preset_name: preset_name.to_string(),
+            impact_sweep: None,
+        }
+    }
+
     /// The run of a point with these values; the inputs are returned even when the run cannot be
     /// built, so the failed row still says where it was.
     pub fn point(&self, assignments: &[(Variable, &Value)]) -> (PointInputs, Result<PointRun, PointError>) {
         let base = &self.spec;
         let mut params = base.params;
-        let mut sim = base.sim.clone();
+        let mut sim = &base.sim;
         // The axis's km/h as given, not a round trip through m/s.
         let mut speed = base.speed;
         let mut flat = base.flat.clone();
@@ -87,11 +98,13 @@ impl StudyBase {
         let mut stage_shape = None;
         let mut mode = base.mode;
         let mut preset = self.preset_name.clone();
+        // The axes' changes to the simulation, laid over it as a face's are.
+        let mut changes = Overrides::default();
         // A preset replaces the whole simulation: before the other axes change parts of it.
         for &(_, value) in assignments.iter().filter(|(v, _)| *v == Variable::Preset) {
             match self.presets.iter().find(|(name, _)| *name == value.to_string()) {
                 Some((name, s)) => {
-                    sim = s.clone();
+                    sim = s;
                     preset = name.clone();
                 }
                 None => problems.push(format!(
@@ -118,7 +131,7 @@ impl StudyBase {
                 (Variable::Gamma, Some(g)) => gamma = Some(g),
                 (Variable::GammaFrac, Some(f)) => gamma_frac = Some(f),
                 (Variable::ImpactAt, _) => match impact(value) {
-                    Ok(at) => sim.run.impact_at = at,
+                    Ok(at) => changes.impact_at = Some(at),
                     Err(e) => problems.push(e),
                 },
                 (Variable::Model, _) => match model_choice(&value.to_string(), &base.flat) {
@@ -157,6 +170,7 @@ impl StudyBase {
         if let Err(e) = validate::speed(speed.mps()) {
             problems.push(format!("speed {} km/h: {e}", speed.kmh()));
         }
+        let sim = changes.over(sim);
         let inputs = PointInputs {
             speed_kmh: speed.kmh(),
             params,
