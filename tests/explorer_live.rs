@@ -260,3 +260,54 @@ fn a_click_on_a_study_map_opens_that_run_in_the_dynamics_tab() {
     assert_close(h.state().session.params.depth, 0.5e-3);
     assert!(number(&cell(&h, "P1")) > number(&cell(&h, "static load")));
 }
+
+#[test]
+fn the_dynamics_set_up_is_the_one_of_the_live_readout_and_the_studies_tab() {
+    use egui::accesskit::Toggled;
+    use wheelflat::dynamics::InputMode;
+    let mut h = explorer(false);
+    let trajectory = |h: &App| {
+        h.get_by_role_and_label(Role::RadioButton, "wheel-centre trajectory")
+            .accesskit_node()
+            .toggled()
+    };
+    // The Dynamics tab's input: the wheel-centre trajectory instead of the radius deviation.
+    h.get_by_label("Dynamics").click();
+    h.run_steps(3);
+    h.get_by_label("wheel-centre trajectory").click();
+    h.run_steps(3);
+    assert_eq!(trajectory(&h), Some(Toggled::True));
+    // The live readout follows it.
+    // The Flat tab (the set-up's "Flat" box is labelled so too).
+    h.query_all_by_label("Flat")
+        .find(|n| n.accesskit_node().role() != Role::ComboBox)
+        .expect("the Flat tab")
+        .click();
+    h.run_steps(3);
+    let figures = settled(&mut h);
+    assert_eq!(figures.inputs.spec.mode, InputMode::Trajectory);
+    let live = figures.readout.as_ref().unwrap().as_ref().unwrap().summary.p1;
+    // So does a study: its 200 km/h point at the sliders' depth opens with the same input and P1.
+    let depth_mm = h.state().session.params.depth * 1e3;
+    h.get_by_label("Studies").click();
+    h.run_steps(3);
+    h.get_by_label("Vary").set_text_value_accesskit("speed-kmh=100,200,300");
+    let depths = format!("depth-mm={},{depth_mm},{}", depth_mm - 0.1, depth_mm + 0.1);
+    h.get_by_label("and (optional)").set_text_value_accesskit(&depths);
+    h.run_steps(2);
+    h.get_by_label("Run study").click();
+    step_until(&mut h, "a finished study", |h| h.query_by_label("done").is_some());
+    // The middle cell of the 3 × 3 map.
+    h.get_by_label("study plot").click();
+    let text = wait_for_notice(&mut h, "dynamics run");
+    assert!(text.contains("run done"), "{text}");
+    h.run_steps(3);
+    assert_eq!(spin_value(&h, "Speed"), 200.0);
+    assert_eq!(trajectory(&h), Some(Toggled::True));
+    let shown = number(&cell(&h, "P1"));
+    // The table shows kN with two decimals.
+    assert!(
+        (shown - live * 1e-3).abs() < 0.006,
+        "P1 {shown} kN, live readout {live} N"
+    );
+}
