@@ -43,7 +43,7 @@ fn settled(h: &mut App) -> LiveFigures {
         let r = runner(h);
         !r.computing()
             && r.figures()
-                .is_some_and(|f| f.complete && f.inputs.params == h.state().session.params)
+                .is_some_and(|f| f.complete && f.inputs.spec.params == h.state().session.params)
     });
     step_until(h, "end of every live thread", |h| runner(h).alive() == 0);
     runner(h).figures().unwrap()
@@ -85,7 +85,7 @@ fn a_slider_step_changes_the_readout() {
         readout(h).is_some_and(|r| r != before) && h.query_by_label_contains("stale").is_none()
     });
     let figures = settled(&mut h);
-    assert_close(figures.inputs.params.depth, 0.9e-3);
+    assert_close(figures.inputs.spec.params.depth, 0.9e-3);
     assert!(readout(&h).unwrap().starts_with(&p1_text(&figures)));
     assert!(h.query_by_label("up to date").is_some());
     // The deeper flat hits harder.
@@ -119,7 +119,7 @@ fn a_burst_of_slider_steps_leaves_only_the_last_result() {
         cancelled.elapsed()
     );
     let figures = settled(&mut h);
-    assert_close(figures.inputs.params.depth, 0.65e-3);
+    assert_close(figures.inputs.spec.params.depth, 0.65e-3);
     assert!(readout(&h).unwrap().starts_with(&p1_text(&figures)));
     assert!(h.query_by_label("up to date").is_some());
     h.run_steps(5);
@@ -144,7 +144,7 @@ fn the_toggle_stops_the_updates() {
     // On again: the figures catch up with the sliders.
     h.get_by_role_and_label(Role::CheckBox, "live").click();
     let caught_up = settled(&mut h);
-    assert_close(caught_up.inputs.params.depth, 0.9e-3);
+    assert_close(caught_up.inputs.spec.params.depth, 0.9e-3);
     assert_ne!(readout(&h).unwrap(), shown);
 }
 
@@ -295,4 +295,55 @@ fn the_studies_show_box_offers_every_output_column_and_no_input() {
     h.run_steps(3);
     let shown = h.get_by_role_and_label(Role::ComboBox, "Show");
     assert_eq!(shown.accesskit_node().value().unwrap_or_default(), "dip_angle_mrad");
+}
+
+#[test]
+fn the_dynamics_set_up_is_the_one_of_the_live_readout_and_the_studies_tab() {
+    use egui::accesskit::Toggled;
+    use wheelflat::dynamics::InputMode;
+    let mut h = explorer(false);
+    let radius_deviation = |h: &App| {
+        h.get_by_role_and_label(Role::RadioButton, "radius deviation")
+            .accesskit_node()
+            .toggled()
+    };
+    // The Dynamics tab's input: the radius deviation instead of the default wheel-centre trajectory.
+    h.get_by_label("Dynamics").click();
+    h.run_steps(3);
+    h.get_by_role_and_label(Role::RadioButton, "radius deviation").click();
+    h.run_steps(3);
+    assert_eq!(radius_deviation(&h), Some(Toggled::True));
+    // The live readout follows it.
+    // The Flat tab (the set-up's "Flat" box is labelled so too).
+    h.query_all_by_label("Flat")
+        .find(|n| n.accesskit_node().role() != Role::ComboBox)
+        .expect("the Flat tab")
+        .click();
+    h.run_steps(3);
+    let figures = settled(&mut h);
+    assert_eq!(figures.inputs.spec.mode, InputMode::RadiusDeviation);
+    let live = figures.readout.as_ref().unwrap().as_ref().unwrap().summary.p1;
+    // So does a study: its 200 km/h point at the sliders' depth opens with the same input and P1.
+    let depth_mm = h.state().session.params.depth * 1e3;
+    h.get_by_label("Studies").click();
+    h.run_steps(3);
+    h.get_by_label("Vary").set_text_value_accesskit("speed-kmh=100,200,300");
+    let depths = format!("depth-mm={},{depth_mm},{}", depth_mm - 0.1, depth_mm + 0.1);
+    h.get_by_label("and (optional)").set_text_value_accesskit(&depths);
+    h.run_steps(2);
+    h.get_by_label("Run study").click();
+    step_until(&mut h, "a finished study", |h| h.query_by_label("done").is_some());
+    // The middle cell of the 3 × 3 map.
+    h.get_by_label("study plot").click();
+    let text = wait_for_notice(&mut h, "dynamics run");
+    assert!(text.contains("run done"), "{text}");
+    h.run_steps(3);
+    assert_eq!(spin_value(&h, "Speed"), 200.0);
+    assert_eq!(radius_deviation(&h), Some(Toggled::True));
+    let shown = number(&cell(&h, "P1"));
+    // The table shows kN with two decimals.
+    assert!(
+        (shown - live * 1e-3).abs() < 0.006,
+        "P1 {shown} kN, live readout {live} N"
+    );
 }
