@@ -15,7 +15,7 @@ use wheelflat::geometry::{FlatParams, FlatSurface};
 
 fn model_for(track: &TrackParams) -> (Model, Zhai) {
     let sim = Simulation::default();
-    let mut model = Model::new(
+    let model = Model::new(
         Vehicle::new(&sim.vehicle),
         track,
         200.0 / 3.6,
@@ -23,7 +23,6 @@ fn model_for(track: &TrackParams) -> (Model, Zhai) {
         sim.contact.hertz.value(sim.vehicle.wheel_radius).unwrap(),
         None,
     );
-    model.wheel_radius = sim.vehicle.wheel_radius;
     let eq = equilibrium(&model, track.support_static_stiffness()).unwrap();
     let z = Zhai::new(0.5, 0.5, 2e-5, eq.x, eq.v);
     (model, z)

@@ -1,12 +1,14 @@
 //! Speed of the explorer's live impact force, headless (the GUI only reads these figures): one P1
 //! point of the default preset at 200 km/h on one core (target < 30 ms), the 20-point P1–speed curve
 //! of the flat on 2 cores (target < 300 ms), and the readout's first value after a parameter step
-//! that supersedes a running computation (target < 50 ms).
+//! that supersedes a running computation (target < 50 ms). In the half-space input: the readout after
+//! a parameter step, which builds the new flat's table (target < 3 s), and after a speed step, which finds
+//! it in the cache (target < 100 ms).
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use std::time::Duration;
-use wheelflat::dynamics::{Control, RunSpec, Speed};
+use wheelflat::dynamics::{Control, InputMode, RunSpec, Speed};
 use wheelflat::io::preset::default_dynamics;
 use wheelflat::studies::Progress;
 use wheelflat::studies::live::{LiveFigures, LiveInputs, LiveRunner, default_curve_kmh, readout};
@@ -70,6 +72,32 @@ fn live_benches(c: &mut Criterion) {
     group.bench_function("flat_curve_after_step", |b| {
         b.iter(|| after_step(&mut runner, &|f| f.curves[0].len() == f.inputs.curve_kmh.len()))
     });
+    group.finish();
+
+    // The half-space input: each parameter step a depth not seen before (a new table), each speed step
+    // the same flat at another speed (its table from the cache).
+    let mut half_space = inputs.clone();
+    half_space.spec.mode = InputMode::HalfSpace;
+    let mut runner = LiveRunner::new(None, || {});
+    let (mut steps, mut depth) = (0usize, half_space.spec.params.depth);
+    let mut after = |runner: &mut LiveRunner, new_flat: bool| {
+        steps += 1;
+        let mut next = half_space.clone();
+        if new_flat {
+            depth += 1e-9;
+        }
+        next.spec.params.depth = depth;
+        next.spec.speed = Speed::from_kmh(if steps.is_multiple_of(2) { 200.0 } else { 210.0 });
+        runner.start(next);
+        while !runner.figures().is_some_and(|f| f.readout.is_some()) {
+            std::thread::sleep(Duration::from_micros(200));
+        }
+    };
+    let mut group = c.benchmark_group("live_halfspace");
+    group.sample_size(10);
+    group.measurement_time(Duration::from_secs(20));
+    group.bench_function("readout_after_parameter_step", |b| b.iter(|| after(&mut runner, true)));
+    group.bench_function("readout_after_speed_step", |b| b.iter(|| after(&mut runner, false)));
     group.finish();
 }
 

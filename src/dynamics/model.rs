@@ -88,6 +88,7 @@ impl Model {
         hertz_g: f64,
         flat: Option<FlatOnWheel>,
     ) -> Self {
+        let wheel_radius = vehicle.wheel_radius;
         let rail = RailModes::new(track);
         let residual_flexibility = rail.residual_flexibility();
         let n = rail.modes();
@@ -169,7 +170,7 @@ impl Model {
             speed,
             lead_x0,
             hertz_g,
-            wheel_radius: 0.46,
+            wheel_radius,
             residual_flexibility,
             flat,
             watched_support,

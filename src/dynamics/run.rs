@@ -174,7 +174,6 @@ pub fn simulate_on(
         s0: placement.s0,
     });
     let mut model = Model::new(vehicle, &sim.track, speed, placement.lead_x0, hertz_g, flat_on_wheel);
-    model.wheel_radius = sim.vehicle.wheel_radius;
     let samples = (steps - 1) / every + 1;
     validate::history(samples, Histories::series(&model), steps, every)?;
     let estimate = stability::estimate(

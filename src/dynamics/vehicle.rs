@@ -80,6 +80,8 @@ pub struct Vehicle {
     pub wheelset_bodies: Vec<usize>,
     pub bogie_bodies: Vec<usize>,
     pub car_body: Option<usize>,
+    /// Nominal wheel radius, m (the wheels' rotation angle).
+    pub wheel_radius: f64,
 }
 
 /// A vehicle as it is put together: bodies first, then the connections between them.
@@ -275,6 +277,7 @@ impl Builder {
             wheelset_bodies: self.wheelset_bodies,
             bogie_bodies: self.bogie_bodies,
             car_body: self.car_body,
+            wheel_radius: p.wheel_radius,
         }
     }
 }
