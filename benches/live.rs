@@ -89,7 +89,7 @@ fn live_benches(c: &mut Criterion) {
         next.spec.params.depth = depth;
         next.spec.speed = Speed::from_kmh(if steps.is_multiple_of(2) { 200.0 } else { 210.0 });
         runner.start(next);
-        while !runner.figures().is_some_and(|f| f.readout.is_some()) {
+        while runner.figures().is_none_or(|f| f.readout.is_none()) {
             std::thread::sleep(Duration::from_micros(200));
         }
     };

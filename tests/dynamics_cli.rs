@@ -388,3 +388,49 @@ fn receptance_as_json_and_csv() {
     assert!(fails(&["receptance", "--from-hz", "NaN"]).contains("--from-hz"));
     assert!(fails(&["receptance", "--points", "1"]).contains("--points"));
 }
+
+/// The shipped single-wheelset preset with `contact.input` set to `input`, written by hand into `dir`.
+fn preset_with_input(dir: &Path, input: &str) -> String {
+    let mut preset: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string("presets/single-wheelset.json").unwrap()).unwrap();
+    preset["contact"]["input"] = serde_json::Value::String(input.into());
+    let path = dir.join(format!("{input}.json"));
+    std::fs::write(&path, serde_json::to_string_pretty(&preset).unwrap()).unwrap();
+    path.to_string_lossy().into_owned()
+}
+
+#[test]
+fn a_preset_names_its_input_and_the_option_replaces_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let named = preset_with_input(dir.path(), "radius-deviation");
+    let from_preset = simulate(&["--preset", &named]);
+    assert_eq!(from_preset["inputs"]["input"], "radius-deviation");
+    assert_eq!(from_preset["inputs"]["preset"]["contact"]["input"], "radius-deviation");
+    // The same run as the shipped preset with the option: the same P1 to the bit.
+    let by_option = simulate(&[
+        "--preset",
+        "presets/single-wheelset.json",
+        "--input",
+        "radius-deviation",
+    ]);
+    assert_eq!(
+        number(&from_preset, "p1_kn").to_bits(),
+        number(&by_option, "p1_kn").to_bits()
+    );
+    // The option replaces the preset's input, and the record says so in both places.
+    let replaced = simulate(&["--preset", &named, "--input", "trajectory"]);
+    assert_eq!(replaced["inputs"]["input"], "trajectory");
+    assert_eq!(replaced["inputs"]["preset"]["contact"]["input"], "trajectory");
+    let shipped = simulate(&["--preset", "presets/single-wheelset.json"]);
+    assert_eq!(
+        number(&replaced, "p1_kn").to_bits(),
+        number(&shipped, "p1_kn").to_bits()
+    );
+    // A name that is no input mode is refused, naming it and the modes there are.
+    let bad = preset_with_input(dir.path(), "hertzian");
+    let message = fails(&["simulate", "--preset", &bad]);
+    assert!(
+        message.contains("hertzian") && message.contains("half-space"),
+        "{message}"
+    );
+}

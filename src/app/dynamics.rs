@@ -90,8 +90,7 @@ impl DynamicsWorkspace {
             flat: flat.clone(),
             description,
         });
-        self.run
-            .start(waker(ctx), move |control| spec.simulate(&flat, control));
+        self.run.start(waker(ctx), move |control| spec.simulate(&flat, control));
         self.status = Status::Running;
     }
 

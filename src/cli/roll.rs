@@ -286,7 +286,7 @@ pub fn run(args: &RollArgs, out: &mut dyn Write) -> anyhow::Result<()> {
             shape: f.shape.clone(),
             model: f.model.clone(),
             surface: f.surface.clone(),
-            input: InputMode::RadiusDeviation,
+            input: Some(InputMode::RadiusDeviation),
             impact_at: None,
             dt: None,
             section_mm: None,

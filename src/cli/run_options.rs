@@ -55,8 +55,9 @@ pub struct RunOptions {
     /// paper's), the wheel centre's trajectory over a rigid rail from the geometry, or a normal contact
     /// spread over strips across the tread, each with its own section's radius deviation, or the
     /// non-Hertzian normal contact on the elastic half-space over the whole patch.
-    #[arg(long, value_enum, default_value_t = InputMode::Trajectory)]
-    pub input: InputMode,
+    /// [default: the preset's `contact.input`, `trajectory` in the shipped presets]
+    #[arg(long, value_enum)]
+    pub input: Option<InputMode>,
     /// Where the wheel lands: support, midspan, or a fraction of the span after a support (0 … 1);
     /// default the preset's run.impact_at.
     #[arg(long = "impact-at", value_name = "AT", value_parser = parse_impact_at)]
@@ -204,7 +205,9 @@ pub fn resolve(args: &RunArgs) -> anyhow::Result<Resolved> {
     let flat = flat_choice(args, &params)?;
     let mut spec = RunSpec::new(sim, params, Speed::from_kmh(o.speed_kmh));
     spec.flat = flat;
-    spec.mode = o.input;
+    if let Some(mode) = o.input {
+        spec.mode = mode;
+    }
     spec.lateral_offset = mm_to_m(section_mm);
     spec.input().map_err(anyhow::Error::msg)?;
     let inputs = RunInputs::of(&spec, &base.name, &base.description);

@@ -450,6 +450,9 @@ impl Default for HalfSpaceParams {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields, default)]
 pub struct ContactParams {
+    /// How the flat enters the contact, for the runs of this simulation (`--input`, a study's input
+    /// axis and the Dynamics tab's *Input* replace it).
+    pub input: super::InputMode,
     pub hertz: HertzCoefficient,
     pub section: SectionRule,
     pub profiles: ProfilePair,

@@ -127,14 +127,14 @@ pub struct RunSpec {
 }
 
 impl RunSpec {
-    /// The run of `sim` over the flat of `params` at `speed`: the analytical flat, the default input mode,
-    /// the centre section.
+    /// The run of `sim` over the flat of `params` at `speed`: the analytical flat, the simulation's input
+    /// mode (`contact.input`), the centre section.
     pub fn new(sim: Simulation, params: FlatParams, speed: Speed) -> Self {
         Self {
+            mode: sim.contact.input,
             sim,
             params,
             flat: FlatChoice::Model,
-            mode: InputMode::default(),
             lateral_offset: 0.0,
             speed,
             geometry: Arc::default(),

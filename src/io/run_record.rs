@@ -5,7 +5,8 @@
 
 use super::preset::Preset;
 use super::surface_import::SurfaceGrid;
-use crate::dynamics::{FlatChoice, InputMode, RunSpec, RunSummary, Speed, Surface, SurfaceOrigin};
+use crate::dynamics::params::ContactParams;
+use crate::dynamics::{FlatChoice, InputMode, RunSpec, RunSummary, Simulation, Speed, Surface, SurfaceOrigin};
 use crate::geometry::baselines::Table1;
 use crate::units::{m_to_mm, mm_to_m, n_to_kn, rad_to_mrad, s_to_ms};
 use serde::{Deserialize, Serialize};
@@ -84,7 +85,14 @@ impl RunInputs {
     pub fn of(spec: &RunSpec, name: &str, description: &str) -> Self {
         Self {
             wheelflat_version: Self::this_version(),
-            preset: Preset::new(name, description, &spec.params).with_simulation(&spec.sim),
+            // The preset as run: its contact.input is the run's input.
+            preset: Preset::new(name, description, &spec.params).with_simulation(&Simulation {
+                contact: ContactParams {
+                    input: spec.mode,
+                    ..spec.sim.contact.clone()
+                },
+                ..spec.sim.clone()
+            }),
             flat: FlatRecord::of(&spec.flat),
             input: spec.mode,
             section_mm: m_to_mm(spec.lateral_offset),

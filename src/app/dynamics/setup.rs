@@ -129,6 +129,7 @@ impl Setup {
         self.after_impact_ms = s_to_ms(b.run.after_impact);
         self.follow_contact = b.contact.section == SectionRule::ContactPoint;
         self.hertz = b.contact.hertz;
+        self.mode = b.contact.input;
         (self.impact, self.impact_fraction) = match b.run.impact_at {
             ImpactPosition::Support => (ImpactChoice::Support, self.impact_fraction),
             ImpactPosition::Midspan => (ImpactChoice::Midspan, self.impact_fraction),
