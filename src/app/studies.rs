@@ -230,7 +230,7 @@ impl StudiesWorkspace {
             let speed = ui.label("Speed when not varied");
             ui.add(
                 egui::DragValue::new(&mut self.speed_kmh)
-                    .range(1.0..=500.0)
+                    .range(1.0..=crate::dynamics::validate::MAX_SPEED_KMH)
                     .suffix(" km/h"),
             )
             .labelled_by(speed.id);

@@ -11,12 +11,16 @@ use super::params::{
 /// What every check returns: `DynamicsError::Invalid` naming the field.
 type Checked = Result<(), DynamicsError>;
 
-/// Most rail modes a run may ask for (each mode is a degree of freedom per rail, two with Timoshenko).
+/// Fewest and most rail modes a run may ask for (each mode is a degree of freedom per rail, two with
+/// Timoshenko).
+pub const MIN_MODES: usize = 1;
 pub const MAX_MODES: usize = 2000;
 /// The shortest rail, in support spacings.
 pub const MIN_SPANS: f64 = 4.0;
-/// Highest running speed a run accepts, m/s (600 km/h: above any wheel–rail vehicle in service).
-pub const MAX_SPEED: f64 = crate::units::kmh_to_mps(600.0);
+/// Highest running speed a run accepts, km/h and m/s (above any wheel–rail vehicle in service); the
+/// explorer's speed fields end there too.
+pub const MAX_SPEED_KMH: f64 = 600.0;
+pub const MAX_SPEED: f64 = crate::units::kmh_to_mps(MAX_SPEED_KMH);
 /// Most rail supports per rail: 1.2 km of rail at 0.6 m (a run's cost and memory grow with the square).
 pub const MAX_SUPPORTS: usize = 2000;
 /// Most time steps of a run (400 s simulated at 2e-5 s; minutes of computing).
@@ -210,7 +214,7 @@ pub fn track(t: &TrackParams) -> Checked {
         );
         return Err(invalid(p, "length", t.length, allowed));
     }
-    count(p, "modes", t.modes, 1, MAX_MODES)
+    count(p, "modes", t.modes, MIN_MODES, MAX_MODES)
 }
 
 /// A spring–damper in the load path: the spring must carry the static load, the damper may be absent.

@@ -5,6 +5,7 @@
 use crate::app::run_request::RunSetup;
 use crate::dynamics::{
     HertzCoefficient, ImpactPosition, InputMode, Overrides, RunSpec, SectionRule, Simulation, TrackParams, VehicleKind,
+    validate,
 };
 use crate::geometry::baselines::Table1;
 use crate::io::run_record::FlatRecord;
@@ -271,7 +272,11 @@ impl Setup {
                     |ui| combo(ui, "dynamics track", &mut self.track, &tracks),
                 );
                 row(ui, "Speed", "", |ui| {
-                    ui.add(DragValue::new(&mut self.speed_kmh).range(1.0..=500.0).suffix(" km/h"))
+                    ui.add(
+                        DragValue::new(&mut self.speed_kmh)
+                            .range(1.0..=validate::MAX_SPEED_KMH)
+                            .suffix(" km/h"),
+                    )
                 });
                 row(
                     ui,
@@ -373,7 +378,7 @@ impl Setup {
                     |ui| ui.add(DragValue::new(&mut self.track_length).range(2.0..=400.0).suffix(" m")),
                 );
                 row(ui, "Rail modes", "Bending modes per rail.", |ui| {
-                    ui.add(DragValue::new(&mut self.modes).range(4..=2000))
+                    ui.add(DragValue::new(&mut self.modes).range(validate::MIN_MODES..=validate::MAX_MODES))
                 });
                 row(
                     ui,
