@@ -233,6 +233,18 @@ impl Setup {
         if !has_reconstruction && self.flat == FlatRecord::Reconstruction {
             self.flat = FlatRecord::Model;
         }
+        egui::Grid::new("dynamics setup")
+            .num_columns(2)
+            .striped(true)
+            .show(ui, |ui| {
+                self.run_rows(ui, has_reconstruction);
+                self.contact_rows(ui, half_width);
+                self.solver_rows(ui);
+            });
+    }
+
+    /// Vehicle, track, speed and flat.
+    fn run_rows(&mut self, ui: &mut egui::Ui, has_reconstruction: bool) {
         let vehicles = [
             VehicleKind::Full,
             VehicleKind::SingleWheelset,
@@ -253,146 +265,148 @@ impl Setup {
                 (f, name)
             })
             .collect();
-        egui::Grid::new("dynamics setup")
-            .num_columns(2)
-            .striped(true)
-            .show(ui, |ui| {
-                row(
-                    ui,
-                    "Vehicle",
-                    "Full: car body, two bogies, four wheelsets. Single: one wheelset under half a bogie frame. \
-                 Unsprung: the wheelset alone with the static axle load.",
-                    |ui| combo(ui, "dynamics vehicle", &mut self.vehicle, &vehicles),
-                );
-                row(
-                    ui,
-                    "Track",
-                    "The last preset's track, or a built-in: slab (the paper's Table A2) or ballasted (Zhai's \
-                 standard set). Rail length and modes below apply to each.",
-                    |ui| combo(ui, "dynamics track", &mut self.track, &tracks),
-                );
-                row(ui, "Speed", "", |ui| {
-                    ui.add(
-                        DragValue::new(&mut self.speed_kmh)
-                            .range(1.0..=validate::MAX_SPEED_KMH)
-                            .suffix(" km/h"),
-                    )
-                });
-                row(
-                    ui,
-                    "Flat",
-                    "The flat model at the sliders, or a Table 1 model of the same depth.",
-                    |ui| combo(ui, "dynamics flat", &mut self.flat, &flats),
-                );
-                row(ui, "Input", "", |ui| {
-                    ui.horizontal(|ui| {
-                        ui.radio_value(&mut self.mode, InputMode::RadiusDeviation, "radius deviation")
-                            .on_hover_text("The radius deviation of the section under the contact, as the paper does.");
-                        ui.radio_value(&mut self.mode, InputMode::Trajectory, "wheel-centre trajectory")
-                            .on_hover_text(
-                                "The lowest point of the rotated profile on a flat rail: sharp edges pivot.",
-                            );
-                        ui.radio_value(&mut self.mode, InputMode::MultiStrip, "multi-strip")
-                            .on_hover_text(
-                                "The normal contact spread over strips across the tread (profiles of the \
-                                 preset), each with its own section's radius deviation.",
-                            );
-                        ui.radio_value(&mut self.mode, InputMode::HalfSpace, "half-space")
-                            .on_hover_text(
-                                "The non-Hertzian normal contact on the elastic half-space over the whole \
-                                 patch (profiles of the preset), tabulated once per flat.",
-                            );
-                    })
-                    .response
-                });
-                row(
-                    ui,
-                    "Lateral section",
-                    "The section under the contact: fixed (0: the centre section), or the one under the \
-                     contact point of the wheel and rail profiles, which jumps sideways over the flat.",
-                    |ui| {
-                        ui.horizontal(|ui| {
-                            ui.checkbox(&mut self.follow_contact, "follow the contact point");
-                            if !self.follow_contact {
-                                let range = 0.0..=m_to_mm(half_width).max(0.0);
-                                ui.add(
-                                    DragValue::new(&mut self.lateral_mm)
-                                        .range(range)
-                                        .speed(0.1)
-                                        .suffix(" mm"),
-                                );
-                            }
-                        })
-                        .response
-                    },
-                );
-                row(
-                    ui,
-                    "Hertz coefficient",
-                    "Zhai's formulas, or Hertz's elliptical contact from the profiles' curvatures at the \
-                     contact point (it follows the contact point when the section does).",
-                    |ui| {
-                        ui.horizontal(|ui| {
-                            ui.radio_value(&mut self.hertz, HertzCoefficient::Conical, "conical");
-                            ui.radio_value(&mut self.hertz, HertzCoefficient::Worn, "worn");
-                            ui.radio_value(&mut self.hertz, HertzCoefficient::Profiles, "from the profiles");
-                        })
-                        .response
-                    },
-                );
-                row(
-                    ui,
-                    "Impact at",
-                    "Where the flat's trailing end lands, relative to the rail supports.",
-                    |ui| {
-                        ui.horizontal(|ui| {
-                            ui.radio_value(&mut self.impact, ImpactChoice::Support, "support");
-                            ui.radio_value(&mut self.impact, ImpactChoice::Midspan, "mid-span");
-                            ui.radio_value(&mut self.impact, ImpactChoice::Fraction, "fraction of span");
-                            if self.impact == ImpactChoice::Fraction {
-                                let label = ui.label("Impact fraction");
-                                ui.add(DragValue::new(&mut self.impact_fraction).range(0.0..=1.0).speed(0.01))
-                                    .labelled_by(label.id);
-                            }
-                        })
-                        .response
-                    },
-                );
-                row(
-                    ui,
-                    "Time step",
-                    "Refused above the model's stability limit, which the results report.",
-                    |ui| {
+        row(
+            ui,
+            "Vehicle",
+            "Full: car body, two bogies, four wheelsets. Single: one wheelset under half a bogie frame. \
+         Unsprung: the wheelset alone with the static axle load.",
+            |ui| combo(ui, "dynamics vehicle", &mut self.vehicle, &vehicles),
+        );
+        row(
+            ui,
+            "Track",
+            "The last preset's track, or a built-in: slab (the paper's Table A2) or ballasted (Zhai's \
+         standard set). Rail length and modes below apply to each.",
+            |ui| combo(ui, "dynamics track", &mut self.track, &tracks),
+        );
+        row(ui, "Speed", "", |ui| {
+            ui.add(
+                DragValue::new(&mut self.speed_kmh)
+                    .range(1.0..=validate::MAX_SPEED_KMH)
+                    .suffix(" km/h"),
+            )
+        });
+        row(
+            ui,
+            "Flat",
+            "The flat model at the sliders, or a Table 1 model of the same depth.",
+            |ui| combo(ui, "dynamics flat", &mut self.flat, &flats),
+        );
+    }
+
+    /// How the flat enters the contact, the section under it and the Hertz coefficient; `half_width` of
+    /// the current flat bounds the lateral section (m).
+    fn contact_rows(&mut self, ui: &mut egui::Ui, half_width: f64) {
+        row(ui, "Input", "", |ui| {
+            ui.horizontal(|ui| {
+                ui.radio_value(&mut self.mode, InputMode::RadiusDeviation, "radius deviation")
+                    .on_hover_text("The radius deviation of the section under the contact, as the paper does.");
+                ui.radio_value(&mut self.mode, InputMode::Trajectory, "wheel-centre trajectory")
+                    .on_hover_text("The lowest point of the rotated profile on a flat rail: sharp edges pivot.");
+                ui.radio_value(&mut self.mode, InputMode::MultiStrip, "multi-strip")
+                    .on_hover_text(
+                        "The normal contact spread over strips across the tread (profiles of the \
+                         preset), each with its own section's radius deviation.",
+                    );
+                ui.radio_value(&mut self.mode, InputMode::HalfSpace, "half-space")
+                    .on_hover_text(
+                        "The non-Hertzian normal contact on the elastic half-space over the whole \
+                         patch (profiles of the preset), tabulated once per flat.",
+                    );
+            })
+            .response
+        });
+        row(
+            ui,
+            "Lateral section",
+            "The section under the contact: fixed (0: the centre section), or the one under the \
+             contact point of the wheel and rail profiles, which jumps sideways over the flat.",
+            |ui| {
+                ui.horizontal(|ui| {
+                    ui.checkbox(&mut self.follow_contact, "follow the contact point");
+                    if !self.follow_contact {
+                        let range = 0.0..=m_to_mm(half_width).max(0.0);
                         ui.add(
-                            DragValue::new(&mut self.dt_us)
-                                .range(0.1..=200.0)
+                            DragValue::new(&mut self.lateral_mm)
+                                .range(range)
                                 .speed(0.1)
-                                .suffix(" µs"),
-                        )
-                    },
-                );
-                row(
-                    ui,
-                    "Rail length",
-                    "Length of the modelled rails; the vehicle runs in the middle.",
-                    |ui| ui.add(DragValue::new(&mut self.track_length).range(2.0..=400.0).suffix(" m")),
-                );
-                row(ui, "Rail modes", "Bending modes per rail.", |ui| {
-                    ui.add(DragValue::new(&mut self.modes).range(validate::MIN_MODES..=validate::MAX_MODES))
-                });
-                row(
-                    ui,
-                    "After impact",
-                    "Simulated time after the flat has passed the contact (the decay of the impact).",
-                    |ui| {
-                        ui.add(
-                            DragValue::new(&mut self.after_impact_ms)
-                                .range(1.0..=1000.0)
-                                .suffix(" ms"),
-                        )
-                    },
-                );
-            });
+                                .suffix(" mm"),
+                        );
+                    }
+                })
+                .response
+            },
+        );
+        row(
+            ui,
+            "Hertz coefficient",
+            "Zhai's formulas, or Hertz's elliptical contact from the profiles' curvatures at the \
+             contact point (it follows the contact point when the section does).",
+            |ui| {
+                ui.horizontal(|ui| {
+                    ui.radio_value(&mut self.hertz, HertzCoefficient::Conical, "conical");
+                    ui.radio_value(&mut self.hertz, HertzCoefficient::Worn, "worn");
+                    ui.radio_value(&mut self.hertz, HertzCoefficient::Profiles, "from the profiles");
+                })
+                .response
+            },
+        );
+    }
+
+    /// Impact position, time step, rails and simulated time.
+    fn solver_rows(&mut self, ui: &mut egui::Ui) {
+        row(
+            ui,
+            "Impact at",
+            "Where the flat's trailing end lands, relative to the rail supports.",
+            |ui| {
+                ui.horizontal(|ui| {
+                    ui.radio_value(&mut self.impact, ImpactChoice::Support, "support");
+                    ui.radio_value(&mut self.impact, ImpactChoice::Midspan, "mid-span");
+                    ui.radio_value(&mut self.impact, ImpactChoice::Fraction, "fraction of span");
+                    if self.impact == ImpactChoice::Fraction {
+                        let label = ui.label("Impact fraction");
+                        ui.add(DragValue::new(&mut self.impact_fraction).range(0.0..=1.0).speed(0.01))
+                            .labelled_by(label.id);
+                    }
+                })
+                .response
+            },
+        );
+        row(
+            ui,
+            "Time step",
+            "Refused above the model's stability limit, which the results report.",
+            |ui| {
+                ui.add(
+                    DragValue::new(&mut self.dt_us)
+                        .range(0.1..=200.0)
+                        .speed(0.1)
+                        .suffix(" µs"),
+                )
+            },
+        );
+        row(
+            ui,
+            "Rail length",
+            "Length of the modelled rails; the vehicle runs in the middle.",
+            |ui| ui.add(DragValue::new(&mut self.track_length).range(2.0..=400.0).suffix(" m")),
+        );
+        row(ui, "Rail modes", "Bending modes per rail.", |ui| {
+            ui.add(DragValue::new(&mut self.modes).range(validate::MIN_MODES..=validate::MAX_MODES))
+        });
+        row(
+            ui,
+            "After impact",
+            "Simulated time after the flat has passed the contact (the decay of the impact).",
+            |ui| {
+                ui.add(
+                    DragValue::new(&mut self.after_impact_ms)
+                        .range(1.0..=1000.0)
+                        .suffix(" ms"),
+                )
+            },
+        );
     }
 }
 
