@@ -211,3 +211,19 @@ fn an_impact_sweep_reports_the_highest_and_lowest_p1_of_its_single_runs() {
     // Where the wheel lands matters: the positions differ.
     assert!(max.1 > min.1, "{singles:?}");
 }
+
+/// The `model` axis's wear stages carry the (β, γ) of the shipped presets of those stages, read here
+/// from the preset files themselves.
+#[test]
+fn the_model_axis_wear_stages_are_the_shipped_presets() {
+    use wheelflat::geometry::Stage;
+    use wheelflat::studies::point::STAGES;
+    for (name, stage, beta, gamma) in STAGES {
+        let preset: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(format!("presets/{name}-0.6mm.json")).unwrap()).unwrap();
+        assert_eq!(preset["beta"].as_f64(), Some(beta), "{name}");
+        assert_eq!(preset["gamma"].as_f64(), Some(gamma), "{name}");
+        assert_eq!(Stage::of(beta, gamma), stage, "{name}");
+    }
+    assert_eq!(STAGES.map(|s| s.0), ["new", "edge-worn", "completely-worn"]);
+}
