@@ -109,6 +109,8 @@ pub struct Pair {
     track: Track,
     /// The flat wheel's lateral displacement in the frame where it is the right wheel, m.
     lateral: f64,
+    /// A hash of the three above, made once: part of a half-space table's key.
+    fingerprint: u64,
 }
 
 /// A profile file's text, at most [`files::cap::PROFILE`] bytes (a device or a huge file stops there).
@@ -153,10 +155,12 @@ impl Pair {
             Side::Right => pair.lateral,
             Side::Left => -pair.lateral,
         };
+        let fingerprint = debug_hash(&(&wheelset, &track, lateral));
         Ok(Self {
             wheelset,
             track,
             lateral,
+            fingerprint,
         })
     }
 
@@ -340,7 +344,7 @@ impl Pair {
             FlatSource::Geometry(g) => g.fingerprint(),
             FlatSource::Baseline(b) => Some(debug_hash(b)),
         };
-        let inputs = flat_key.map(|f| debug_hash(&(f, &self.wheelset, &self.track, self.lateral, params)));
+        let inputs = flat_key.map(|f| debug_hash(&(f, self.fingerprint, params)));
         HalfSpaceLaw::cached(&make, &range, &elastic, inputs).map_err(|e| contact_error("contact.half_space", &e))
     }
 }
